@@ -503,6 +503,288 @@ impl Target for RainflowCsvTarget {
     }
 }
 
+// ---------------------------------------------------------------------------------------------
+
+/// Loads as a binary time-history file: the rows of [`loads_seed`], every channel.
+fn loads_table(rows: usize) -> Option<haulsim_io::Table> {
+    let cols = haulsim::LOAD_COLUMNS;
+    let schema = haulsim_io::Schema::new(cols.iter().copied()).ok()?;
+    let mut data = haulsim_io::Chunk::new(cols.len());
+    let mut row = vec![0.0; cols.len()];
+    for i in 0..rows {
+        let t = i as f64 * 0.005;
+        row[0] = t;
+        for (k, c) in cols.iter().enumerate().skip(1) {
+            row[k] = if c.starts_with("contact") {
+                1.0
+            } else {
+                1e3 * (k as f64) * (t * (3.0 + k as f64)).sin() * (-t).exp()
+            };
+        }
+        data.push_row(&row);
+    }
+    let meta = haulsim_io::Metadata::new().with("haulsim.kind", "loads");
+    haulsim_io::Table::new(schema, meta, data)
+}
+
+/// The bytes of a loads table written in the format of `ext` (`parquet` or `rsp`).
+fn binary_loads_seed(ext: &str, rows: usize) -> Vec<u8> {
+    let dir = std::env::temp_dir().join(format!("haulsim-fuzz-seed-{}", std::process::id()));
+    let _ = std::fs::create_dir_all(&dir);
+    let p = dir.join(format!("loads-{rows}.{ext}"));
+    let bytes = loads_table(rows)
+        .and_then(|t| haulsim_io::write_table(&p, &t, &haulsim_io::WriteOptions::default()).ok())
+        .and_then(|_| std::fs::read(&p).ok())
+        .unwrap_or_default();
+    let _ = std::fs::remove_file(&p);
+    bytes
+}
+
+/// A table file read the way `fatigue --loads` reads one: the reader with its checks, then,
+/// when it reads, the fatigue chain on it. Read values must be finite or refused.
+fn table_file_outcome(p: &Path) -> Outcome {
+    let v = haulsim_io::Validation::default();
+    // The reader by itself (every format's checks), then the command's own reading.
+    if let Err(e) = haulsim::table_sink::read_table_file(p, &v) {
+        return code_of(&e);
+    }
+    let pipeline = match Pipeline::new(Scenario::embedded_default()) {
+        Ok(p) => p,
+        Err(e) => return internal(e.to_string()),
+    };
+    let table = match pipeline.location_table() {
+        Ok(t) => t,
+        Err(e) => return internal(e.to_string()),
+    };
+    match pipeline.fatigue_from_loads(p, table) {
+        Err(e) => code_of(&e),
+        Ok(s) => lives_finite(&s.lives),
+    }
+}
+
+/// Byte-level mutation of a binary file, with a bias to small, local edits (one byte, a run of
+/// bytes, a truncation) so that most inputs stay close to a valid file.
+fn binary_mutation(rng: &mut ChaCha8Rng, input: &mut Vec<u8>, other: &[u8], max_len: usize) {
+    use rand::RngExt;
+    if input.is_empty() {
+        mutate::bytes(rng, input, other, max_len);
+        return;
+    }
+    match rng.random_range(0..6) {
+        0 => {
+            let i = rng.random_range(0..input.len());
+            input[i] = rng.random();
+        }
+        1 => {
+            let i = rng.random_range(0..input.len());
+            input[i] ^= 1 << rng.random_range(0..8);
+        }
+        2 => {
+            let n = rng.random_range(0..input.len());
+            input.truncate(n);
+        }
+        3 => {
+            // An interesting integer (a length, a count, an offset) at a random place.
+            let vals: [u32; 8] = [0, 1, 0x7f, 0xff, 0xffff, 0x7fff_ffff, 0xffff_ffff, 1 << 20];
+            let v = *mutate::pick(rng, &vals);
+            let i = rng.random_range(0..input.len());
+            for (k, b) in v.to_le_bytes().iter().enumerate() {
+                if let Some(x) = input.get_mut(i + k) {
+                    *x = *b;
+                }
+            }
+        }
+        _ => mutate::bytes(rng, input, other, max_len),
+    }
+}
+
+/// `parquet`: `fatigue --loads loads.parquet` (the Parquet reader and what follows it).
+pub struct ParquetTarget;
+
+impl Target for ParquetTarget {
+    fn name(&self) -> &'static str {
+        "parquet"
+    }
+    fn seeds(&self) -> Vec<Vec<u8>> {
+        vec![binary_loads_seed("parquet", 60), binary_loads_seed("parquet", 3)]
+    }
+    fn mutate(&self, rng: &mut ChaCha8Rng, input: &mut Vec<u8>, other: &[u8]) {
+        binary_mutation(rng, input, other, 1 << 17);
+    }
+    fn exec(&self, input: &[u8], scratch: &Path) -> Outcome {
+        table_file_outcome(&write(scratch, "loads.parquet", input))
+    }
+}
+
+/// `rpc3`: `fatigue --loads loads.rsp` (the RPC-III reader and what follows it).
+pub struct Rpc3Target;
+
+impl Target for Rpc3Target {
+    fn name(&self) -> &'static str {
+        "rpc3"
+    }
+    fn seeds(&self) -> Vec<Vec<u8>> {
+        vec![
+            binary_loads_seed("rsp", 60),
+            binary_loads_seed("rsp", 3),
+            include_bytes!("../../reference/rpc3/ncode_test1.rsp").to_vec(),
+        ]
+    }
+    fn mutate(&self, rng: &mut ChaCha8Rng, input: &mut Vec<u8>, other: &[u8]) {
+        use rand::RngExt;
+        // The header is 128-byte ASCII records: edit a value there half the time.
+        if rng.random_bool(0.5) && input.len() > 512 {
+            let rec = rng.random_range(0..input.len().min(8192) / 128);
+            let at = rec * 128 + 32 + rng.random_range(0..96);
+            let s = mutate::number(rng, None);
+            for (k, b) in s.bytes().enumerate() {
+                if let Some(x) = input.get_mut(at + k) {
+                    *x = b;
+                }
+            }
+        } else {
+            binary_mutation(rng, input, other, 1 << 17);
+        }
+    }
+    fn exec(&self, input: &[u8], scratch: &Path) -> Outcome {
+        table_file_outcome(&write(scratch, "loads.rsp", input))
+    }
+}
+
+/// `opencrg`: an OpenCRG road file read (ASCII or binary data) and its wheel tracks taken.
+pub struct OpenCrgTarget;
+
+impl Target for OpenCrgTarget {
+    fn name(&self) -> &'static str {
+        "opencrg"
+    }
+    fn seeds(&self) -> Vec<Vec<u8>> {
+        vec![
+            include_bytes!("../../reference/opencrg/asam_handmade_straight_minimalist.crg").to_vec(),
+            include_bytes!("../../reference/opencrg/asam_handmade_curved_banked_sloped.crg").to_vec(),
+            include_bytes!("../../reference/opencrg/pyopencrg_curved_banked_sloped_krbi.crg").to_vec(),
+            include_bytes!("../../reference/opencrg/pyopencrg_synthetic_krbi.crg").to_vec(),
+            include_bytes!("../../reference/opencrg/pyopencrg_synthetic_kdbi.crg").to_vec(),
+        ]
+    }
+    fn mutate(&self, rng: &mut ChaCha8Rng, input: &mut Vec<u8>, other: &[u8]) {
+        use rand::RngExt;
+        if rng.random_bool(0.5) {
+            // The header is text: the CSV mutator edits numbers, names and lines.
+            mutate::csv(rng, input, other);
+        } else {
+            binary_mutation(rng, input, other, 1 << 17);
+        }
+    }
+    fn exec(&self, input: &[u8], scratch: &Path) -> Outcome {
+        let p = write(scratch, "road.crg", input);
+        let grid = match haulsim_io::read_crg(&p) {
+            Ok(g) => g,
+            Err(e) => return code_of(&haulsim::table_sink::io_error(e)),
+        };
+        let track = 2.0;
+        match grid.wheel_tracks(track) {
+            Err(e) => code_of(&haulsim::table_sink::io_error(e)),
+            Ok(w) => {
+                let t = grid.to_table(&p, track);
+                if t.data.columns().iter().flatten().any(|v| !v.is_finite()) {
+                    return internal("opencrg: a table value is not finite");
+                }
+                if w.x_m.iter().chain(&w.left_m).chain(&w.right_m).any(|v| !v.is_finite()) {
+                    return internal("opencrg: a wheel track is not finite");
+                }
+                Outcome::ok()
+            }
+        }
+    }
+}
+
+/// A small ladder frame: two rails, two crossmembers, a load on each rail.
+pub fn frame_seed() -> Vec<u8> {
+    b"[material]\nE = 2.1e11\nG = 8.08e10\ndensity = 7850.0\n\n\
+[[section]]\nname = \"rail\"\nshape = \"channel\"\nh = 0.3\nb = 0.08\nt_web = 0.008\nt_flange = 0.008\n\n\
+[[section]]\nname = \"cross\"\nshape = \"tube\"\nd = 0.1\nt = 0.006\n\n\
+[[node]]\nid = \"L0\"\nx = 0.0\ny = 0.45\nz = 0.0\n\
+[[node]]\nid = \"L1\"\nx = 2.0\ny = 0.45\nz = 0.0\n\
+[[node]]\nid = \"R0\"\nx = 0.0\ny = -0.45\nz = 0.0\n\
+[[node]]\nid = \"R1\"\nx = 2.0\ny = -0.45\nz = 0.0\n\n\
+[[member]]\nid = \"rl\"\nfrom = \"L0\"\nto = \"L1\"\nsection = \"rail\"\nup = [0.0, 0.0, 1.0]\ndivisions = 2\n\
+[[member]]\nid = \"rr\"\nfrom = \"R0\"\nto = \"R1\"\nsection = \"rail\"\nup = [0.0, 0.0, 1.0]\ndivisions = 2\n\
+[[member]]\nid = \"c0\"\nfrom = \"L0\"\nto = \"R0\"\nsection = \"cross\"\nup = [0.0, 0.0, 1.0]\n\
+[[member]]\nid = \"c1\"\nfrom = \"L1\"\nto = \"R1\"\nsection = \"cross\"\nup = [0.0, 0.0, 1.0]\n\n\
+[[mass]]\nnode = \"L1\"\nmass = 100.0\n\n\
+[[load]]\nchannel = \"FSA\"\nnode = \"L0\"\ndirection = [0.0, 0.0, 1.0]\n\
+[[load]]\nchannel = \"FSB\"\nnode = \"R1\"\ndirection = [0.0, 0.0, 1.0]\n"
+        .to_vec()
+}
+
+/// `frame`: a frame description read, the FE model built and factorised, every unit-load
+/// case solved with inertia relief and the stress table formed (`haulsim frame`).
+pub struct FrameTarget;
+
+impl Target for FrameTarget {
+    fn name(&self) -> &'static str {
+        "frame"
+    }
+    fn seeds(&self) -> Vec<Vec<u8>> {
+        vec![frame_seed()]
+    }
+    fn mutate(&self, rng: &mut ChaCha8Rng, input: &mut Vec<u8>, other: &[u8]) {
+        use rand::RngExt;
+        match rng.random_range(0..10) {
+            0..=5 => mutate::toml_value(rng, input),
+            6..=7 => mutate::toml(rng, input, other),
+            _ => mutate::bytes(rng, input, other, 1 << 15),
+        }
+    }
+    fn exec(&self, input: &[u8], _scratch: &Path) -> Outcome {
+        let text = match std::str::from_utf8(input) {
+            Ok(t) => t,
+            Err(_) => {
+                return Outcome {
+                    code: 2,
+                    message: "frame: not UTF-8".into(),
+                };
+            }
+        };
+        let model = match frame::Model::from_toml_str(text, "frame.toml") {
+            Ok(m) => m,
+            Err(e) => return frame_outcome(&e),
+        };
+        // A fuzzed frame may subdivide into many elements: the budget of one execution.
+        let elements: usize = model.members.iter().map(|m| m.divisions.max(1)).sum();
+        if elements > 400 {
+            return Outcome {
+                code: 2,
+                message: "fuzz budget".into(),
+            };
+        }
+        let s = match frame::Structure::new(&model) {
+            Ok(s) => s,
+            Err(e) => return frame_outcome(&e),
+        };
+        let unit = match s.unit_cases() {
+            Ok(u) => u,
+            Err(e) => return frame_outcome(&e),
+        };
+        let table = frame::StressTable::new(&s, &unit.cases);
+        let csv = table.to_csv();
+        if csv.contains("NaN") || csv.contains("inf") {
+            return internal("frame: a stress coefficient is not finite");
+        }
+        Outcome::ok()
+    }
+}
+
+/// Every frame error is caused by the frame description (a parse error, an item that is not
+/// valid, a structure that is a mechanism): exit code 2.
+fn frame_outcome(e: &frame::Error) -> Outcome {
+    Outcome {
+        code: 2,
+        message: e.to_string(),
+    }
+}
+
 /// Every target, in report order.
 pub fn all() -> Vec<Box<dyn Target>> {
     vec![
@@ -513,5 +795,9 @@ pub fn all() -> Vec<Box<dyn Target>> {
         Box::new(LocationsTarget),
         Box::new(NpyTarget),
         Box::new(RainflowCsvTarget),
+        Box::new(ParquetTarget),
+        Box::new(Rpc3Target),
+        Box::new(OpenCrgTarget),
+        Box::new(FrameTarget),
     ]
 }

@@ -47,12 +47,16 @@ short_tests! {
     fuzz_short_locations => targets::LocationsTarget,
     fuzz_short_npy => targets::NpyTarget,
     fuzz_short_rainflow_csv => targets::RainflowCsvTarget,
+    fuzz_short_parquet => targets::ParquetTarget,
+    fuzz_short_rpc3 => targets::Rpc3Target,
+    fuzz_short_opencrg => targets::OpenCrgTarget,
+    fuzz_short_frame => targets::FrameTarget,
 }
 
 #[test]
 fn every_target_has_a_short_test_and_a_committed_corpus() {
     let names: Vec<&str> = targets::all().iter().map(|t| t.name()).collect();
-    assert_eq!(names.len(), 7, "add a short test for the new target");
+    assert_eq!(names.len(), 11, "add a short test for the new target");
     for n in names {
         let d = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
             .join("corpus")
