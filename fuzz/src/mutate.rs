@@ -538,3 +538,74 @@ pub fn npy(rng: &mut ChaCha8Rng, data: &mut Vec<u8>) {
         }
     }
 }
+
+/// Replace one numeric token of a text (or of the text parts of a binary file) by another
+/// number: the token is found around a random byte, so the edit keeps the file's structure
+/// (key names, lines, records) and reaches the checks behind the parser. Returns `false` when
+/// no numeric token was found near the chosen place.
+pub fn number_token(rng: &mut ChaCha8Rng, data: &mut Vec<u8>) -> bool {
+    if data.is_empty() {
+        return false;
+    }
+    let is_num = |b: u8| b.is_ascii_digit() || matches!(b, b'.' | b'e' | b'E' | b'+' | b'-');
+    // Look forward from a random place for the next digit (at most 4 KiB away).
+    let start = rng.random_range(0..data.len());
+    let Some(off) = data[start..]
+        .iter()
+        .take(4096)
+        .position(|b| b.is_ascii_digit())
+    else {
+        return false;
+    };
+    let mut a = start + off;
+    while a > 0 && is_num(data[a - 1]) {
+        a -= 1;
+    }
+    let mut b = start + off;
+    while b < data.len() && is_num(data[b]) {
+        b += 1;
+    }
+    let cur = std::str::from_utf8(&data[a..b])
+        .ok()
+        .and_then(|s| s.parse::<f64>().ok());
+    let new = number(rng, cur);
+    data.splice(a..b, new.bytes());
+    true
+}
+
+/// Delete, duplicate or swap whole lines among the first `head` bytes (a text header).
+pub fn lines(rng: &mut ChaCha8Rng, data: &mut Vec<u8>, head: usize) {
+    let head = head.min(data.len());
+    let mut ends: Vec<usize> = data[..head]
+        .iter()
+        .enumerate()
+        .filter(|(_, b)| **b == b'\n')
+        .map(|(i, _)| i + 1)
+        .collect();
+    if ends.len() < 2 {
+        return;
+    }
+    ends.insert(0, 0);
+    let k = rng.random_range(0..ends.len() - 1);
+    let line = data[ends[k]..ends[k + 1]].to_vec();
+    match rng.random_range(0..3) {
+        0 => {
+            data.drain(ends[k]..ends[k + 1]);
+        }
+        1 => {
+            let at = ends[rng.random_range(0..ends.len())];
+            data.splice(at..at, line);
+        }
+        _ => {
+            let j = rng.random_range(0..ends.len() - 1);
+            let other = data[ends[j]..ends[j + 1]].to_vec();
+            if j != k {
+                let (lo, hi) = if j < k { (j, k) } else { (k, j) };
+                let (lo_l, hi_l) = if j < k { (other, line) } else { (line, other) };
+                // Replace the later span first so the earlier offsets stay valid.
+                data.splice(ends[hi]..ends[hi + 1], lo_l);
+                data.splice(ends[lo]..ends[lo + 1], hi_l);
+            }
+        }
+    }
+}

@@ -545,7 +545,7 @@ fn binary_loads_seed(ext: &str, rows: usize) -> Vec<u8> {
 fn table_file_outcome(p: &Path) -> Outcome {
     let v = haulsim_io::Validation::default();
     // The reader by itself (every format's checks), then the command's own reading.
-    if let Err(e) = haulsim::table_sink::read_table_file(p, &v) {
+    if let Err(e) = haulsim::read_table_file(p, &v) {
         return code_of(&e);
     }
     let pipeline = match Pipeline::new(Scenario::embedded_default()) {
@@ -606,10 +606,34 @@ impl Target for ParquetTarget {
         "parquet"
     }
     fn seeds(&self) -> Vec<Vec<u8>> {
-        vec![binary_loads_seed("parquet", 60), binary_loads_seed("parquet", 3)]
+        vec![
+            binary_loads_seed("parquet", 60),
+            binary_loads_seed("parquet", 3),
+            binary_loads_seed("parquet", 400),
+        ]
     }
     fn mutate(&self, rng: &mut ChaCha8Rng, input: &mut Vec<u8>, other: &[u8]) {
-        binary_mutation(rng, input, other, 1 << 17);
+        use rand::RngExt;
+        // Half the time an edit in place that keeps the length and the 8-byte tail (footer
+        // length and magic), so the metadata decoder and the page checks behind it are reached.
+        if rng.random_bool(0.5) && input.len() > 16 {
+            let i = rng.random_range(0..input.len() - 8);
+            match rng.random_range(0..3) {
+                0 => input[i] ^= 1 << rng.random_range(0..8),
+                1 => input[i] = rng.random(),
+                _ => {
+                    let v: [u8; 4] =
+                        *mutate::pick(rng, &[[0xff; 4], [0; 4], [0x7f, 0xff, 0xff, 0xff]]);
+                    for (k, b) in v.iter().enumerate() {
+                        if i + k < input.len() - 8 {
+                            input[i + k] = *b;
+                        }
+                    }
+                }
+            }
+        } else {
+            binary_mutation(rng, input, other, 1 << 17);
+        }
     }
     fn exec(&self, input: &[u8], scratch: &Path) -> Outcome {
         table_file_outcome(&write(scratch, "loads.parquet", input))
@@ -635,11 +659,21 @@ impl Target for Rpc3Target {
         // The header is 128-byte ASCII records: edit a value there half the time.
         if rng.random_bool(0.5) && input.len() > 512 {
             let rec = rng.random_range(0..input.len().min(8192) / 128);
-            let at = rec * 128 + 32 + rng.random_range(0..96);
-            let s = mutate::number(rng, None);
-            for (k, b) in s.bytes().enumerate() {
+            // A record is a 32-byte key and a 96-byte value: replace the whole value by a
+            // number (padded as the format pads) most of the time, else write one inside it.
+            let whole = rng.random_bool(0.75);
+            let at = rec * 128 + 32 + if whole { 0 } else { rng.random_range(0..96) };
+            let cur = input
+                .get(rec * 128 + 32..rec * 128 + 128)
+                .and_then(|v| std::str::from_utf8(v).ok())
+                .and_then(|v| v.trim_matches(|c: char| c == '\0' || c == ' ').parse().ok());
+            let mut s = mutate::number(rng, cur).into_bytes();
+            if whole {
+                s.resize(96, 0);
+            }
+            for (k, b) in s.iter().enumerate() {
                 if let Some(x) = input.get_mut(at + k) {
-                    *x = b;
+                    *x = *b;
                 }
             }
         } else {
@@ -660,37 +694,54 @@ impl Target for OpenCrgTarget {
     }
     fn seeds(&self) -> Vec<Vec<u8>> {
         vec![
-            include_bytes!("../../reference/opencrg/asam_handmade_straight_minimalist.crg").to_vec(),
-            include_bytes!("../../reference/opencrg/asam_handmade_curved_banked_sloped.crg").to_vec(),
-            include_bytes!("../../reference/opencrg/pyopencrg_curved_banked_sloped_krbi.crg").to_vec(),
+            include_bytes!("../../reference/opencrg/asam_handmade_straight_minimalist.crg")
+                .to_vec(),
+            include_bytes!("../../reference/opencrg/asam_handmade_curved_banked_sloped.crg")
+                .to_vec(),
+            include_bytes!("../../reference/opencrg/pyopencrg_curved_banked_sloped_krbi.crg")
+                .to_vec(),
             include_bytes!("../../reference/opencrg/pyopencrg_synthetic_krbi.crg").to_vec(),
             include_bytes!("../../reference/opencrg/pyopencrg_synthetic_kdbi.crg").to_vec(),
         ]
     }
     fn mutate(&self, rng: &mut ChaCha8Rng, input: &mut Vec<u8>, other: &[u8]) {
         use rand::RngExt;
-        if rng.random_bool(0.5) {
-            // The header is text: the CSV mutator edits numbers, names and lines.
-            mutate::csv(rng, input, other);
-        } else {
-            binary_mutation(rng, input, other, 1 << 17);
+        // The header is text up to the `$$$$` line; the data after it is text or binary.
+        let head = input
+            .windows(4)
+            .position(|w| w == b"$$$$")
+            .unwrap_or(input.len());
+        match rng.random_range(0..10) {
+            0..=3 => {
+                if !mutate::number_token(rng, input) {
+                    binary_mutation(rng, input, other, 1 << 17);
+                }
+            }
+            4..=5 => mutate::lines(rng, input, head),
+            6 => mutate::csv(rng, input, other),
+            _ => binary_mutation(rng, input, other, 1 << 17),
         }
     }
     fn exec(&self, input: &[u8], scratch: &Path) -> Outcome {
         let p = write(scratch, "road.crg", input);
         let grid = match haulsim_io::read_crg(&p) {
             Ok(g) => g,
-            Err(e) => return code_of(&haulsim::table_sink::io_error(e)),
+            Err(e) => return code_of(&haulsim::io_error(e)),
         };
         let track = 2.0;
         match grid.wheel_tracks(track) {
-            Err(e) => code_of(&haulsim::table_sink::io_error(e)),
+            Err(e) => code_of(&haulsim::io_error(e)),
             Ok(w) => {
-                let t = grid.to_table(&p, track);
+                let t = w.to_table(&p, track);
                 if t.data.columns().iter().flatten().any(|v| !v.is_finite()) {
                     return internal("opencrg: a table value is not finite");
                 }
-                if w.x_m.iter().chain(&w.left_m).chain(&w.right_m).any(|v| !v.is_finite()) {
+                if w.x_m
+                    .iter()
+                    .chain(&w.left_m)
+                    .chain(&w.right_m)
+                    .any(|v| !v.is_finite())
+                {
                     return internal("opencrg: a wheel track is not finite");
                 }
                 Outcome::ok()
@@ -732,7 +783,12 @@ impl Target for FrameTarget {
     fn mutate(&self, rng: &mut ChaCha8Rng, input: &mut Vec<u8>, other: &[u8]) {
         use rand::RngExt;
         match rng.random_range(0..10) {
-            0..=5 => mutate::toml_value(rng, input),
+            0..=2 => mutate::toml_value(rng, input),
+            3..=5 => {
+                if !mutate::number_token(rng, input) {
+                    mutate::toml_value(rng, input);
+                }
+            }
             6..=7 => mutate::toml(rng, input, other),
             _ => mutate::bytes(rng, input, other, 1 << 15),
         }
@@ -768,11 +824,22 @@ impl Target for FrameTarget {
             Err(e) => return frame_outcome(&e),
         };
         let table = frame::StressTable::new(&s, &unit.cases);
-        let csv = table.to_csv();
-        if csv.contains("NaN") || csv.contains("inf") {
+        let finite = table.locations.iter().all(|l| {
+            l.pos
+                .iter()
+                .chain(&l.normal)
+                .chain(&l.shear)
+                .all(|v| v.is_finite())
+        });
+        if !finite {
             return internal("frame: a stress coefficient is not finite");
         }
-        Outcome::ok()
+        // The table as `fatigue --locations` reads it: written, then read back with its checks
+        // (a coefficient out of the plausible range is refused there, with code 2).
+        match haulsim::stress::LocationTable::parse(&table.to_csv(), Path::new("locations.csv")) {
+            Ok(_) => Outcome::ok(),
+            Err(e) => code_of(&e),
+        }
     }
 }
 

@@ -311,11 +311,26 @@ impl Model {
 
     fn build(input: &FrameInput, name: &str) -> Result<Model> {
         let m = &input.material;
-        for (key, v) in [("E", m.e), ("G", m.g), ("density", m.density)] {
+        // Valid ranges: moduli from soft polymers (1e6 Pa) to beyond diamond (1e13 Pa), so
+        // that stiffness products stay far from overflow; densities from foams (1 kg/m^3) to
+        // beyond osmium (1e5 kg/m^3).
+        for (key, v, lo, hi, unit) in [
+            ("E", m.e, 1e6, 1e13, "Pa"),
+            ("G", m.g, 1e6, 1e13, "Pa"),
+            ("density", m.density, 1.0, 1e5, "kg/m^3"),
+        ] {
             if !(v.is_finite() && v > 0.0) {
                 return Err(Error::input(
                     "[material]",
                     format!("`{key}` must be a positive number, got {v}"),
+                ));
+            }
+            if !(lo..=hi).contains(&v) {
+                return Err(Error::input(
+                    "[material]",
+                    format!(
+                        "`{key}` = {v} {unit} is outside the valid range [{lo:e}, {hi:e}] {unit}"
+                    ),
                 ));
             }
         }

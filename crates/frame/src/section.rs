@@ -167,6 +167,20 @@ impl SectionProps {
     }
 }
 
+/// A number for a message: plain when moderate, else in exponent form (no 300-digit zeros).
+fn short(v: f64) -> String {
+    if v == 0.0 || (1e-4..1e6).contains(&v.abs()) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
+
+/// Smallest section dimension accepted [m].
+pub const DIM_MIN_M: f64 = 1e-5;
+/// Largest section dimension accepted [m].
+pub const DIM_MAX_M: f64 = 100.0;
+
 /// Computes the properties of `shape`; `mirror` mirrors a channel to open towards `-y`.
 /// `name` names the section in errors.
 pub fn compute(shape: &Shape, mirror: bool, name: &str) -> Result<SectionProps> {
@@ -182,6 +196,22 @@ pub fn compute(shape: &Shape, mirror: bool, name: &str) -> Result<SectionProps> 
             Err(bad(key, format!("must be a positive number, got {v}")))
         }
     };
+    // A dimension of a section drawn from its outline: between 10 micrometres (a foil; below
+    // it the thin-walled shear formulas divide by nothing) and 100 m (no beam is deeper).
+    let dim = |key: &str, v: f64| -> Result<()> {
+        pos(key, v)?;
+        if (DIM_MIN_M..=DIM_MAX_M).contains(&v) {
+            Ok(())
+        } else {
+            Err(bad(
+                key,
+                format!(
+                    "{} m is outside the valid range [{DIM_MIN_M:e}, {DIM_MAX_M}] m",
+                    short(v)
+                ),
+            ))
+        }
+    };
     match shape {
         Shape::Channel {
             h,
@@ -191,10 +221,10 @@ pub fn compute(shape: &Shape, mirror: bool, name: &str) -> Result<SectionProps> 
             liner,
         } => {
             let (h, b, tw, tf) = (*h, *b, *t_web, *t_flange);
-            pos("h", h)?;
-            pos("b", b)?;
-            pos("t_web", tw)?;
-            pos("t_flange", tf)?;
+            dim("h", h)?;
+            dim("b", b)?;
+            dim("t_web", tw)?;
+            dim("t_flange", tf)?;
             if tw >= b {
                 return Err(bad("t_web", format!("{tw} m must be less than b = {b} m")));
             }
@@ -205,9 +235,9 @@ pub fn compute(shape: &Shape, mirror: bool, name: &str) -> Result<SectionProps> 
                 ));
             }
             if let Some(l) = liner {
-                pos("liner_h", l.h)?;
-                pos("liner_b", l.b)?;
-                pos("liner_t", l.t)?;
+                dim("liner_h", l.h)?;
+                dim("liner_b", l.b)?;
+                dim("liner_t", l.t)?;
                 let tol = 1e-9 * h;
                 if l.h > h - 2.0 * tf + tol {
                     return Err(bad(
@@ -245,10 +275,10 @@ pub fn compute(shape: &Shape, mirror: bool, name: &str) -> Result<SectionProps> 
             t_flange,
         } => {
             let (h, b, tw, tf) = (*h, *b, *t_web, *t_flange);
-            pos("h", h)?;
-            pos("b", b)?;
-            pos("t_web", tw)?;
-            pos("t_flange", tf)?;
+            dim("h", h)?;
+            dim("b", b)?;
+            dim("t_web", tw)?;
+            dim("t_flange", tf)?;
             if tw >= b {
                 return Err(bad("t_web", format!("{tw} m must be less than b = {b} m")));
             }
@@ -262,9 +292,9 @@ pub fn compute(shape: &Shape, mirror: bool, name: &str) -> Result<SectionProps> 
         }
         Shape::Box { h, b, t } => {
             let (h, b, t) = (*h, *b, *t);
-            pos("h", h)?;
-            pos("b", b)?;
-            pos("t", t)?;
+            dim("h", h)?;
+            dim("b", b)?;
+            dim("t", t)?;
             if 2.0 * t >= h.min(b) {
                 return Err(bad(
                     "t",
@@ -275,8 +305,8 @@ pub fn compute(shape: &Shape, mirror: bool, name: &str) -> Result<SectionProps> 
         }
         Shape::Tube { d, t } => {
             let (d, t) = (*d, *t);
-            pos("d", d)?;
-            pos("t", t)?;
+            dim("d", d)?;
+            dim("t", t)?;
             if 2.0 * t >= d {
                 return Err(bad(
                     "t",

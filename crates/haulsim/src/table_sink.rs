@@ -12,7 +12,14 @@ pub fn io_error(e: haulsim_io::IoError) -> Error {
     match e {
         haulsim_io::IoError::Io { path, source } => Error::write(path, source),
         haulsim_io::IoError::Usage { .. } => Error::internal_from("table writer", e),
-        other => Error::input(other.path().to_path_buf(), other.to_string()),
+        other => {
+            // The input error names the file itself: keep the message without its path prefix.
+            let path = other.path().to_path_buf();
+            let text = other.to_string();
+            let prefix = format!("{}: ", path.display());
+            let message = text.strip_prefix(&prefix).unwrap_or(&text).to_string();
+            Error::input(path, message)
+        }
     }
 }
 
@@ -88,7 +95,14 @@ pub fn read_table_file(
     path: &Path,
     validation: &haulsim_io::Validation,
 ) -> Result<haulsim_io::Table> {
-    haulsim_io::read_table_checked(path, validation).map_err(io_error)
+    haulsim_io::read_table_checked(path, validation).map_err(|e| match e {
+        // An input the system refuses to read (missing, a directory, no permission) is the
+        // input's fault (exit code 2), not a failure to write the output.
+        haulsim_io::IoError::Io { path, source } => {
+            Error::input(path, format!("cannot read: {source}"))
+        }
+        other => io_error(other),
+    })
 }
 
 #[cfg(test)]

@@ -531,6 +531,25 @@ fn read_data(rd: &mut impl BufRead, format: CrgFormat, nc: usize, path: &Path) -
     }
 }
 
+/// A number for a message: plain when moderate, else in exponent form.
+fn short(v: f64) -> String {
+    if v == 0.0 || (1e-4..1e6).contains(&v.abs()) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
+
+/// Valid range of `REFERENCE_LINE_INCREMENT` [m]: a micrometre (texture scans) to 10 km.
+pub const U_INC_RANGE: (f64, f64) = (1e-6, 1e4);
+/// Largest `|u|` of a cross section [m] (a million km: far beyond any road, far from the
+/// precision limit of the `u - u_start` distances).
+pub const U_ABS_MAX: f64 = 1e9;
+/// Valid range of `LONG_SECTION_V_INCREMENT` [m].
+pub const V_INC_RANGE: (f64, f64) = (1e-6, 1e3);
+/// Largest `|v|` of a long section [m].
+pub const V_ABS_MAX: f64 = 1e3;
+
 /// Reads an OpenCRG file (see the module documentation).
 pub fn read_crg(path: &Path) -> Result<CrgGrid> {
     let f = File::open(path).map_err(|e| IoError::io(path, e))?;
@@ -666,9 +685,12 @@ pub fn read_crg(path: &Path) -> Result<CrgGrid> {
                     ));
                 }
             };
-            if inc.is_nan() || inc <= 0.0 {
+            if !(V_INC_RANGE.0..=V_INC_RANGE.1).contains(&inc) {
                 return Err(bad(format!(
-                    "LONG_SECTION_V_INCREMENT = {inc}: expected > 0"
+                    "LONG_SECTION_V_INCREMENT = {}: expected {:e} to {} m",
+                    short(inc),
+                    V_INC_RANGE.0,
+                    V_INC_RANGE.1
                 )));
             }
             let span = inc * (n - 1) as f64;
@@ -697,6 +719,12 @@ pub fn read_crg(path: &Path) -> Result<CrgGrid> {
         return Err(bad(format!(
             "{} long section(s): at least 2 are needed",
             sections.len()
+        )));
+    }
+    if let Some(&(v, _)) = sections.iter().find(|(v, _)| !(v.abs() <= V_ABS_MAX)) {
+        return Err(bad(format!(
+            "a long section at v = {} m: expected |v| <= {V_ABS_MAX} m (a road is metres wide)",
+            short(v)
         )));
     }
     sections.sort_by(|a, b| a.0.total_cmp(&b.0));
@@ -730,9 +758,19 @@ pub fn read_crg(path: &Path) -> Result<CrgGrid> {
             ));
         }
     };
-    if u_inc.is_nan() || u_inc <= 0.0 {
+    if !(U_INC_RANGE.0..=U_INC_RANGE.1).contains(&u_inc) {
         return Err(bad(format!(
-            "REFERENCE_LINE_INCREMENT = {u_inc}: expected > 0"
+            "REFERENCE_LINE_INCREMENT = {}: expected {:e} to {} m",
+            short(u_inc),
+            U_INC_RANGE.0,
+            U_INC_RANGE.1
+        )));
+    }
+    if !(u_start.abs() <= U_ABS_MAX && (u_start + (nu - 1) as f64 * u_inc).abs() <= U_ABS_MAX) {
+        return Err(bad(format!(
+            "REFERENCE_LINE_START_U = {} m with {nu} cross sections of {} m: the road must lie within |u| <= {U_ABS_MAX:e} m",
+            short(u_start),
+            short(u_inc)
         )));
     }
     if let Some(e) = u_end {

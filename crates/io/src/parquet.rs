@@ -107,6 +107,21 @@ fn pq_err(path: &Path, e: parquet::errors::ParquetError) -> IoError {
     match e {
         parquet::errors::ParquetError::External(inner) => {
             match inner.downcast::<std::io::Error>() {
+                // A read that ends early or finds bytes it cannot decode is the file's content
+                // (a truncated or corrupt file), not the operating system refusing the read.
+                Ok(io)
+                    if matches!(
+                        io.kind(),
+                        std::io::ErrorKind::UnexpectedEof | std::io::ErrorKind::InvalidData
+                    ) =>
+                {
+                    let why = if io.kind() == std::io::ErrorKind::UnexpectedEof {
+                        "the file ends inside a page or its metadata (truncated?)"
+                    } else {
+                        "bytes that do not decode"
+                    };
+                    IoError::malformed(path, FORMAT, format!("{why}: {io}"))
+                }
                 Ok(io) => IoError::io(path, *io),
                 Err(other) => IoError::malformed(path, FORMAT, other.to_string()),
             }
