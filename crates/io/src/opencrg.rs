@@ -721,7 +721,10 @@ pub fn read_crg(path: &Path) -> Result<CrgGrid> {
             sections.len()
         )));
     }
-    if let Some(&(v, _)) = sections.iter().find(|(v, _)| !(v.abs() <= V_ABS_MAX)) {
+    if let Some(&(v, _)) = sections
+        .iter()
+        .find(|(v, _)| v.is_nan() || v.abs() > V_ABS_MAX)
+    {
         return Err(bad(format!(
             "a long section at v = {} m: expected |v| <= {V_ABS_MAX} m (a road is metres wide)",
             short(v)
@@ -766,7 +769,9 @@ pub fn read_crg(path: &Path) -> Result<CrgGrid> {
             U_INC_RANGE.1
         )));
     }
-    if !(u_start.abs() <= U_ABS_MAX && (u_start + (nu - 1) as f64 * u_inc).abs() <= U_ABS_MAX) {
+    let u_last = u_start + (nu - 1) as f64 * u_inc;
+    if u_start.is_nan() || u_start.abs() > U_ABS_MAX || u_last.is_nan() || u_last.abs() > U_ABS_MAX
+    {
         return Err(bad(format!(
             "REFERENCE_LINE_START_U = {} m with {nu} cross sections of {} m: the road must lie within |u| <= {U_ABS_MAX:e} m",
             short(u_start),
