@@ -124,6 +124,18 @@ enum Command {
         #[arg(long, default_value = "haulsim-out")]
         out: PathBuf,
     },
+    /// The frame FE model ([frame] file or the built-in 6x4 frame): frame.png with its regions, mass and CG against the truck, modes, worst unit-load stress per region, locations.csv.
+    Frame {
+        /// Scenario file (TOML): [frame] file and torsion, the truck to compare with.
+        #[arg(long)]
+        config: Option<PathBuf>,
+        /// Output directory (replaced as a whole when the command succeeds).
+        #[arg(long, default_value = "haulsim-out")]
+        out: PathBuf,
+        /// Print the solved model as one JSON object (nodes, members, sections, masses, modes_hz, cases) instead of the report.
+        #[arg(long)]
+        json: bool,
+    },
     /// The whole chain: road, simulation, loads, PSDs, fatigue life (the README's main command).
     Run {
         /// Scenario file (TOML); the embedded default when absent.
@@ -226,6 +238,52 @@ fn caption(cmd: &str, scn: &Scenario) -> String {
 fn pipeline(scn: Scenario, allow_large: bool) -> Result<Pipeline, Error> {
     let budget = scn.budget(allow_large);
     Ok(Pipeline::new(scn)?.with_budget(budget))
+}
+
+/// `life.png`: the frame's life contour with `structure = "frame"` (and the scenario's own
+/// table), else the location dots.
+fn life_figure(
+    p: &Pipeline,
+    scenario_table: bool,
+    r: &haulsim::DamageResult,
+    path: &Path,
+    title: &str,
+) -> Result<(), Error> {
+    if scenario_table && p.scenario().fatigue.structure == haulsim::StructureKind::Frame {
+        let f = p.frame_analysis()?;
+        let title = format!(
+            "{title}; life of the worst recovery point per element, {}",
+            f.describe()
+        );
+        let d = f.life_drawing(&title, &r.lives);
+        haulsim::frame_plot::draw_life(&d, path)
+    } else {
+        haulsim::life_png(r, path, title)
+    }
+}
+
+/// With `structure = "frame"`: warns when the frame's mass properties are more than 5 % off
+/// the truck's.
+fn frame_warnings(p: &Pipeline, bars: &Bars) -> Result<(), Error> {
+    let scn = p.scenario();
+    if scn.fatigue.structure != haulsim::StructureKind::Frame {
+        return Ok(());
+    }
+    let f = p.frame_analysis()?;
+    if let Some(m) = f.mass_check(&scn.vehicle) {
+        for r in m.outside(haulsim::frame_stage::MASS_WARN_TOL) {
+            bars.warn(&format!(
+                "frame {}: {} {:.4} {} against the truck's {:.4} ({:+.1} %, more than 5 %); [vehicle] from_frame = true takes the frame's values",
+                f.source.origin,
+                r.quantity,
+                r.frame,
+                r.unit,
+                r.vehicle,
+                100.0 * r.rel_diff
+            ));
+        }
+    }
+    Ok(())
 }
 
 fn run(cli: Cli) -> Result<(), Error> {
@@ -390,22 +448,51 @@ fn run(cli: Cli) -> Result<(), Error> {
                 Some(l) => haulsim::stress::LocationTable::from_csv_limited(l, allow_large)?,
                 None => p.location_table()?,
             };
+            if locations.is_none() {
+                frame_warnings(&p, &bars)?;
+            }
             let out = OutputDir::create(&out, "fatigue")?;
             bars.begin("fatigue", 1);
             let r = p.fatigue_from_loads(&loads, table)?;
             bars.end();
             out.write("damage.csv", r.to_csv().as_bytes())?;
-            haulsim::life_png(
-                &r,
-                &out.path("life.png"),
-                &format!("{}; {:.2} km", caption("fatigue", scn), r.distance_m / 1e3),
-            )?;
+            out.write("regions.csv", r.regions_csv().as_bytes())?;
+            let title = format!("{}; {:.2} km", caption("fatigue", scn), r.distance_m / 1e3);
+            life_figure(&p, locations.is_none(), &r, &out.path("life.png"), &title)?;
             let mut summary = Summary::new(Provenance::of(scn, command_line()).with_input(&loads));
             summary.fatigue = Some(r.summary());
             out.write("summary.json", summary.to_json().as_bytes())?;
             let files = out.commit()?;
             say(&format!("{r}\n"));
             print_files(&files);
+        }
+        Command::Frame { config, out, json } => {
+            let scn = load_scenario(config.as_deref())?;
+            let p = pipeline(scn, allow_large)?;
+            let scn = p.scenario();
+            let report = p.frame_report()?;
+            let out = OutputDir::create(&out, "frame")?;
+            let drawing = report.analysis.drawing(&format!(
+                "{}: {}",
+                caption("frame", scn),
+                report.analysis.describe()
+            ));
+            haulsim::frame_plot::draw_regions(&drawing, &out.path("frame.png"))?;
+            out.write(
+                "locations.csv",
+                report.analysis.location_table().to_csv().as_bytes(),
+            )?;
+            out.write("frame.json", (report.to_json() + "\n").as_bytes())?;
+            let files = out.commit()?;
+            if json {
+                say(&format!("{}\n", report.to_json()));
+            } else {
+                say(&format!("{report}\n"));
+                print_files(&files);
+            }
+            for w in &report.warnings {
+                bars.warn(w);
+            }
         }
         Command::Study { config, out } => {
             let scn = load_scenario(config.as_deref())?;
@@ -457,6 +544,7 @@ fn run(cli: Cli) -> Result<(), Error> {
             if let Some(s) = select.as_mut() {
                 sinks.loads.push(s);
             }
+            frame_warnings(&p, &bars)?;
             let r = p.run(sinks, &bars)?;
             haulsim::road_png(
                 &r.road,
@@ -472,15 +560,13 @@ fn run(cli: Cli) -> Result<(), Error> {
                 &caption("psd (paper Fig. 8)", scn),
             )?;
             out.write("damage.csv", r.damage.to_csv().as_bytes())?;
-            haulsim::life_png(
-                &r.damage,
-                &out.path("life.png"),
-                &format!(
-                    "{}; {:.2} km",
-                    caption("fatigue", scn),
-                    r.damage.distance_m / 1e3
-                ),
-            )?;
+            out.write("regions.csv", r.damage.regions_csv().as_bytes())?;
+            let title = format!(
+                "{}; {:.2} km",
+                caption("fatigue", scn),
+                r.damage.distance_m / 1e3
+            );
+            life_figure(&p, true, &r.damage, &out.path("life.png"), &title)?;
             let mut summary = Summary::new(Provenance::of(scn, command_line()));
             summary.road = Some(r.road.stats.clone());
             summary.simulation = Some(r.simulation.clone());

@@ -931,17 +931,19 @@ direction = [0.0, 0.0, 1.0]
         assert!((p.mass / 9915.0 - 1.0).abs() < 1e-3, "{}", p.mass);
         assert!((p.cg[0] - 2.46).abs() < 1e-3 * 4.475, "{}", p.cg[0]);
         assert!(p.cg[1].abs() < 0.01, "{}", p.cg[1]);
-        // Inertias: the frame's own estimate (data/SOURCE.md explains why it cannot meet the
-        // 11-DOF defaults); pinned to 0.5 %.
-        let pin = |got: f64, want: f64| (got / want - 1.0).abs() < 5e-3;
+        // Pitch and roll inertia are matched to the 11-DOF defaults as well (the mass items are
+        // placed for it, data/SOURCE.md): the four values within the 2 % the frame must meet
+        // (the fit itself is within 0.1 %).
+        assert!(check.outside(0.02).is_empty(), "{check}");
         assert!(
-            pin(p.pitch_inertia(), PITCH_PIN),
+            (p.pitch_inertia() / 32000.0 - 1.0).abs() < 2e-2,
             "pitch {}",
             p.pitch_inertia()
         );
-        assert!(pin(p.roll_inertia(), ROLL_PIN), "roll {}", p.roll_inertia());
+        assert!(
+            (p.roll_inertia() / 6300.0 - 1.0).abs() < 2e-2,
+            "roll {}",
+            p.roll_inertia()
+        );
     }
-
-    const PITCH_PIN: f64 = 45259.0;
-    const ROLL_PIN: f64 = 7237.0;
 }

@@ -49,6 +49,7 @@
 #![warn(missing_docs)]
 
 pub use fatigue;
+pub use frame;
 pub use road;
 pub use signal;
 pub use vehicle;
@@ -58,6 +59,7 @@ pub mod error;
 mod figures;
 pub mod frame_check;
 pub mod frame_plot;
+pub mod frame_stage;
 mod input;
 mod life;
 mod loads;
@@ -83,8 +85,8 @@ mod wheels;
 pub use error::{Error, ErrorKind, Result};
 pub use figures::{LoadsPlot, PLOT_CHANNELS, life_png, psd_png, road_png, study_png};
 pub use life::{
-    DamageResult, FatigueSettings, FatigueSummary, LifeAccumulator, LocationLife, WorstLocation,
-    ranked,
+    DamageResult, FatigueSettings, FatigueSummary, LifeAccumulator, LocationLife, RegionLife,
+    WorstLocation, ranked,
 };
 pub use loads::{BEARING_NAMES, LOAD_COLUMNS, loads_schema, static_value};
 pub use modes_stage::{ModesReport, OUTPUT_NAMES, OutputMatrices};
@@ -97,8 +99,8 @@ pub use road_stage::{
     CoherenceBand, ProfilePreview, RoadCheck, RoadReport, RoadStats, road_schema,
 };
 pub use scenario::{
-    ContactMode, FatigueParams, FileFormat, OutputParams, RoadProfileSpec, RunParams, Scenario,
-    SnParams,
+    CombinationKind, ContactMode, FatigueParams, FileFormat, FrameParams, OutputParams,
+    RoadProfileSpec, RunParams, Scenario, SnParams, StructureKind,
 };
 pub use sha256::sha256_hex;
 pub use sim_stage::{LiftOff, NamedStatics, NamedStats, SimReport, WheelContact};

@@ -47,6 +47,8 @@ pub struct LocationLife {
     /// Static stress (from the static loads) [Pa].
     #[serde(rename = "static_stress_Pa")]
     pub static_stress_pa: f64,
+    /// S-N detail class of the location (empty: the `[fatigue.sn]` curve).
+    pub detail: String,
 }
 
 /// The fatigue settings in words and numbers (for `summary.json` and reports).
@@ -76,6 +78,13 @@ pub struct FatigueSettings {
     /// Rainflow hysteresis gate [Pa].
     #[serde(rename = "hysteresis_Pa")]
     pub hysteresis_pa: f64,
+    /// Where the stress coefficients come from (`frame`, `rails`, `table`).
+    pub structure: String,
+    /// How normal and shear stress are combined (tables with shear columns).
+    pub combination: String,
+    /// The S-N detail classes used by the locations (name: categories and source); the
+    /// locations without a detail use `sn_curve`.
+    pub details: Vec<String>,
 }
 
 impl FatigueSettings {
@@ -118,7 +127,40 @@ impl FatigueSettings {
             mean_stress,
             residue: residue.to_string(),
             hysteresis_pa: p.hysteresis,
+            structure: p.structure.name().to_string(),
+            combination: p.combination.name().to_string(),
+            details: Vec::new(),
         }
+    }
+
+    /// The settings of `p` with the detail classes the locations of `table` use.
+    pub fn of_table(p: &FatigueParams, table: &LocationTable) -> FatigueSettings {
+        let mut s = FatigueSettings::of(p);
+        let mut used: Vec<&str> = table
+            .locations
+            .iter()
+            .map(|l| l.detail.as_str())
+            .filter(|d| !d.is_empty())
+            .collect();
+        used.sort_unstable();
+        used.dedup();
+        s.details = used
+            .into_iter()
+            .map(|name| match p.details.classes.get(name) {
+                Some(c) => format!(
+                    "{name}: direct {} MPa, shear {} MPa at 2e6 cycles, slopes 3/5 (knee 5e6), cut-off {}; {}",
+                    c.direct_mpa,
+                    c.shear_mpa,
+                    match c.cutoff {
+                        fatigue::detail::CutOff::None => "none",
+                        fatigue::detail::CutOff::Code => "at 1e8 cycles",
+                    },
+                    c.source
+                ),
+                None => format!("{name}: unknown"),
+            })
+            .collect();
+        s
     }
 }
 
@@ -131,6 +173,8 @@ pub struct LifeAccumulator {
     offsets: Vec<f64>,
     /// The kernel until [`RecordSink::finish`].
     kernel: Option<MultiDamage>,
+    /// The critical-plane assessment instead of the kernel, until [`RecordSink::finish`].
+    critical: Option<CriticalPlanes>,
     /// Per location, after [`RecordSink::finish`].
     results: Vec<LocationDamage>,
     /// Column of each table channel in the history's schema.
@@ -157,27 +201,100 @@ impl LifeAccumulator {
             fatigue::RainflowError::Param(p) => scn.fatigue_error(p),
             other => Error::internal_from("rainflow options", other),
         })?;
-        let damage =
-            DamageAccumulator::new(curve, fat.mean_stress).map_err(|e| scn.fatigue_error(e))?;
+        let default_curve = curve;
+        let damage = DamageAccumulator::new(default_curve, fat.mean_stress)
+            .map_err(|e| scn.fatigue_error(e))?;
+        // One S-N curve per location when the table names detail classes: the combined
+        // scalar is assessed on the class's direct-stress curve (EN 1993-1-9 Δσ_C).
+        let curves: Vec<fatigue::SnCurve> = if table.has_details() {
+            let mut by_name: std::collections::BTreeMap<&str, fatigue::SnCurve> =
+                std::collections::BTreeMap::new();
+            let mut v = Vec::with_capacity(table.locations.len());
+            for l in &table.locations {
+                if l.detail.is_empty() {
+                    v.push(default_curve);
+                    continue;
+                }
+                if let Some(c) = by_name.get(l.detail.as_str()) {
+                    v.push(*c);
+                    continue;
+                }
+                let class = fat.details.get(&l.detail).map_err(|e| {
+                    Error::input(
+                        &table.source,
+                        format!(
+                            "location `{}`: S-N detail \"{}\": expected {}",
+                            l.name, l.detail, e.expected
+                        ),
+                    )
+                })?;
+                let c = class.direct_curve().map_err(|e| {
+                    scn.fatigue_error(e.with_prefix(&format!("details.{}", l.detail)))
+                })?;
+                by_name.insert(l.detail.as_str(), c);
+                v.push(c);
+            }
+            v
+        } else {
+            Vec::new()
+        };
         let offsets: Vec<f64> = table
             .channels
             .iter()
             .map(|c| static_value(&format!("{c}_N"), static_loads))
             .collect();
+        let critical_plane = table.has_shear() && fat.combination.scalar().is_none();
+        if critical_plane {
+            let critical =
+                CriticalPlanes::new(&table, &offsets, &curves, default_curve, fat, opts, scn)?;
+            return Ok(LifeAccumulator {
+                table,
+                offsets,
+                kernel: None,
+                critical: Some(critical),
+                results: Vec::new(),
+                index: Vec::new(),
+                samples: 0,
+            });
+        }
         let coefficients = table
             .locations
             .iter()
             .flat_map(|l| l.coeff.iter().copied())
             .collect();
-        let sup = Superposition::new(table.channels.len(), coefficients, offsets.clone())
+        let mut sup = Superposition::new(table.channels.len(), coefficients, offsets.clone())
             .map_err(|e| Error::internal_from("location table", e))?;
-        let mut kernel = MultiDamage::new(sup, vec![damage], opts)
+        if table.has_shear() {
+            let shear = table
+                .locations
+                .iter()
+                .flat_map(|l| l.shear.iter().copied())
+                .collect();
+            let c = fat
+                .combination
+                .scalar()
+                .unwrap_or(fatigue::multiaxial::Combination::Normal);
+            sup = sup
+                .with_shear(shear, vec![c; table.locations.len()])
+                .map_err(|e| Error::internal_from("location table", e))?;
+        }
+        let accumulators = if curves.is_empty() {
+            vec![damage]
+        } else {
+            curves
+                .iter()
+                .map(|c| DamageAccumulator::new(*c, fat.mean_stress))
+                .collect::<std::result::Result<Vec<_>, _>>()
+                .map_err(|e| scn.fatigue_error(e))?
+        };
+        let mut kernel = MultiDamage::new(sup, accumulators, opts)
             .map_err(|e| Error::internal_from("fatigue kernel", e))?;
         kernel.set_parallel(true);
         Ok(LifeAccumulator {
             table,
             offsets,
             kernel: Some(kernel),
+            critical: None,
             results: Vec::new(),
             index: Vec::new(),
             samples: 0,
@@ -224,6 +341,7 @@ impl LifeAccumulator {
                     min_stress_pa: if self.samples > 0 { st.min } else { 0.0 },
                     max_stress_pa: if self.samples > 0 { st.max } else { 0.0 },
                     static_stress_pa: static_stress,
+                    detail: loc.detail.clone(),
                 }
             })
             .collect()
@@ -246,6 +364,9 @@ impl RecordSink for LifeAccumulator {
             k.push_chunk(&cols)
                 .map_err(|e| Error::internal_from("fatigue kernel", e))?;
         }
+        if let Some(c) = self.critical.as_mut() {
+            c.push(&cols)?;
+        }
         Ok(())
     }
 
@@ -253,7 +374,133 @@ impl RecordSink for LifeAccumulator {
         if let Some(k) = self.kernel.take() {
             self.results = k.finish();
         }
+        if let Some(c) = self.critical.take() {
+            self.results = c.finish();
+        }
         Ok(())
+    }
+}
+
+/// Planes of the critical-plane search [deg].
+pub const CRITICAL_PLANE_STEP_DEG: f64 = 10.0;
+
+/// Most location-planes of a critical-plane assessment (each keeps its own rainflow counter,
+/// about 28 kB): 1 GB.
+pub const MAX_CRITICAL_PLANE_COUNTERS: usize = 36_000;
+
+/// The critical-plane assessment of beam recovery points: per location the normal and shear
+/// stress by superposition (the kernel's order of operations), the normal stress on planes
+/// every [`CRITICAL_PLANE_STEP_DEG`] counted and damaged plane by plane
+/// ([`fatigue::multiaxial::CriticalPlaneDamage`]), the worst plane kept.
+struct CriticalPlanes {
+    channels: usize,
+    normal: Vec<f64>,
+    shear: Vec<f64>,
+    offsets: Vec<f64>,
+    stations: Vec<CriticalStation>,
+}
+
+struct CriticalStation {
+    planes: fatigue::multiaxial::CriticalPlaneDamage,
+    buf: Vec<fatigue::multiaxial::PlaneStress>,
+    min: f64,
+    max: f64,
+}
+
+impl CriticalPlanes {
+    fn new(
+        table: &LocationTable,
+        offsets: &[f64],
+        curves: &[fatigue::SnCurve],
+        default_curve: fatigue::SnCurve,
+        fat: &FatigueParams,
+        opts: RainflowOptions,
+        scn: &Scenario,
+    ) -> Result<CriticalPlanes> {
+        let planes = (180.0 / CRITICAL_PLANE_STEP_DEG).round() as usize;
+        let m = table.locations.len();
+        if m * planes > MAX_CRITICAL_PLANE_COUNTERS {
+            return Err(scn.config_error(
+                "fatigue.combination",
+                format!(
+                    "\"critical-plane\" keeps a rainflow counter per plane and location: {m} locations x {planes} planes is over the limit of {MAX_CRITICAL_PLANE_COUNTERS} (about 1 GB); use \"abs-max-principal\" or a table with at most {} locations",
+                    MAX_CRITICAL_PLANE_COUNTERS / planes
+                ),
+            ));
+        }
+        let mut stations = Vec::with_capacity(m);
+        for k in 0..m {
+            let curve = curves.get(k).copied().unwrap_or(default_curve);
+            let planes = fatigue::multiaxial::CriticalPlaneDamage::new(
+                CRITICAL_PLANE_STEP_DEG,
+                opts,
+                curve,
+                fat.mean_stress,
+            )
+            .map_err(|e| Error::internal_from("critical plane", e))?;
+            stations.push(CriticalStation {
+                planes,
+                buf: Vec::new(),
+                min: f64::INFINITY,
+                max: f64::NEG_INFINITY,
+            });
+        }
+        Ok(CriticalPlanes {
+            channels: table.channels.len(),
+            normal: table
+                .locations
+                .iter()
+                .flat_map(|l| l.coeff.iter().copied())
+                .collect(),
+            shear: table
+                .locations
+                .iter()
+                .flat_map(|l| l.shear.iter().copied())
+                .collect(),
+            offsets: offsets.to_vec(),
+            stations,
+        })
+    }
+
+    fn push(&mut self, cols: &[&[f64]]) -> Result<()> {
+        use rayon::prelude::*;
+        let n = cols.first().map_or(0, |c| c.len());
+        let nc = self.channels;
+        let (normal, shear, offsets) = (&self.normal, &self.shear, &self.offsets);
+        self.stations
+            .par_iter_mut()
+            .enumerate()
+            .try_for_each(|(k, st)| {
+                let c = &normal[k * nc..(k + 1) * nc];
+                let d = &shear[k * nc..(k + 1) * nc];
+                st.buf.clear();
+                for i in 0..n {
+                    let (mut sig, mut tau) = (0.0, 0.0);
+                    for j in 0..nc {
+                        let f = cols[j][i] + offsets[j];
+                        sig += c[j] * f;
+                        tau += d[j] * f;
+                    }
+                    st.min = st.min.min(sig);
+                    st.max = st.max.max(sig);
+                    st.buf
+                        .push(fatigue::multiaxial::PlaneStress::beam(sig, tau));
+                }
+                st.planes
+                    .push(&st.buf)
+                    .map_err(|e| Error::internal_from(&format!("critical plane, location {k}"), e))
+            })
+    }
+
+    fn finish(self) -> Vec<LocationDamage> {
+        self.stations
+            .into_iter()
+            .map(|st| LocationDamage {
+                damage: st.planes.finish().worst,
+                min: st.min,
+                max: st.max,
+            })
+            .collect()
     }
 }
 
@@ -284,11 +531,11 @@ impl DamageResult {
     /// `damage.csv`: one row per location, header on line 1, table order.
     pub fn to_csv(&self) -> String {
         let mut s = String::from(
-            "location,region,x_m,y_m,z_m,damage,damage_per_km,life_km,residue_share,cycles,static_stress_Pa,min_stress_Pa,max_stress_Pa\n",
+            "location,region,x_m,y_m,z_m,damage,damage_per_km,life_km,residue_share,cycles,static_stress_Pa,min_stress_Pa,max_stress_Pa,detail\n",
         );
         for l in &self.lives {
             s.push_str(&format!(
-                "{},{},{},{},{},{:e},{:e},{:e},{},{},{:e},{:e},{:e}\n",
+                "{},{},{},{},{},{:e},{:e},{:e},{},{},{:e},{:e},{:e},{}\n",
                 csv_text(&l.location),
                 csv_text(&l.region),
                 l.x_m,
@@ -301,7 +548,44 @@ impl DamageResult {
                 l.cycles,
                 l.static_stress_pa,
                 l.min_stress_pa,
-                l.max_stress_pa
+                l.max_stress_pa,
+                csv_text(&l.detail)
+            ));
+        }
+        s
+    }
+
+    /// The regions ranked from the shortest life: per region its weakest location.
+    pub fn regions(&self) -> Vec<RegionLife> {
+        let mut out: Vec<RegionLife> = Vec::new();
+        for l in self.ranked() {
+            match out.iter_mut().find(|r| r.region == l.region) {
+                Some(r) => r.locations += 1,
+                None => out.push(RegionLife {
+                    region: l.region.clone(),
+                    location: l.location.clone(),
+                    damage: l.damage,
+                    life_km: l.life_km,
+                    locations: 1,
+                }),
+            }
+        }
+        out
+    }
+
+    /// `regions.csv`: the regions ranked from the shortest life (one row per region: its
+    /// weakest location, damage and life, the number of locations in it).
+    pub fn regions_csv(&self) -> String {
+        let mut s = String::from("rank,region,weakest_location,damage,life_km,locations\n");
+        for (i, r) in self.regions().iter().enumerate() {
+            s.push_str(&format!(
+                "{},{},{},{:e},{:e},{}\n",
+                i + 1,
+                csv_text(&r.region),
+                csv_text(&r.location),
+                r.damage,
+                r.life_km,
+                r.locations
             ));
         }
         s
@@ -328,6 +612,21 @@ impl DamageResult {
                 .collect(),
         }
     }
+}
+
+/// One region of [`DamageResult::regions`].
+#[derive(Debug, Clone, Serialize)]
+pub struct RegionLife {
+    /// Region name.
+    pub region: String,
+    /// Its weakest location.
+    pub location: String,
+    /// Damage there over the distance [-].
+    pub damage: f64,
+    /// Life there [km] (infinite without damage).
+    pub life_km: f64,
+    /// Number of locations in the region [-].
+    pub locations: usize,
 }
 
 /// Quotes a CSV text field when it needs it.
@@ -407,6 +706,21 @@ impl std::fmt::Display for DamageResult {
                 (l.max_stress_pa - l.min_stress_pa) / 1e6
             )?;
         }
+        let regions = self.regions();
+        if regions.len() > 1 {
+            writeln!(f, "regions, weakest first:")?;
+            for (i, r) in regions.iter().take(12).enumerate() {
+                writeln!(
+                    f,
+                    "{:>3} {:<36} {:>12.4e} km at {} ({} locations)",
+                    i + 1,
+                    r.region,
+                    r.life_km,
+                    r.location,
+                    r.locations
+                )?;
+            }
+        }
         if let Some(w) = self.weakest() {
             write!(
                 f,
@@ -418,17 +732,31 @@ impl std::fmt::Display for DamageResult {
     }
 }
 
-/// The location table the scenario asks for (its file, or the built-in estimate).
+/// The location table the scenario asks for: `override_path` when given, else by
+/// `[fatigue] structure` (the frame FE model, the side-rail estimate or the table file).
 pub fn scenario_table(
     scn: &Scenario,
     override_path: Option<&std::path::Path>,
 ) -> Result<LocationTable> {
-    match override_path.or(scn.fatigue.locations.as_deref()) {
-        Some(p) => LocationTable::from_csv(p),
-        None => Ok(crate::stress::builtin_table(
+    if let Some(p) = override_path {
+        return LocationTable::from_csv(p);
+    }
+    match scn.fatigue.structure {
+        crate::scenario::StructureKind::Table => match scn.fatigue.locations.as_deref() {
+            Some(p) => LocationTable::from_csv(p),
+            None => Err(scn.config_error(
+                "fatigue.locations",
+                "structure = \"table\" needs the location table file",
+            )),
+        },
+        crate::scenario::StructureKind::Rails => Ok(crate::stress::builtin_table(
             scn.vehicle.cg_to_front_axle,
             scn.vehicle.cg_to_balance_shaft,
         )),
+        crate::scenario::StructureKind::Frame => {
+            let src = crate::frame_stage::FrameSource::of(scn.frame.file.as_deref())?;
+            Ok(crate::frame_stage::FrameAnalysis::new(src, scn.frame.torsion)?.location_table())
+        }
     }
 }
 

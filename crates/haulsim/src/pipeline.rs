@@ -110,6 +110,7 @@ pub struct Pipeline {
     source: RoadSource,
     road: OnceLock<Arc<SourceRoad>>,
     road_generations: AtomicUsize,
+    frame: OnceLock<crate::frame_stage::FrameAnalysis>,
 }
 
 impl std::fmt::Debug for Pipeline {
@@ -152,6 +153,7 @@ impl Pipeline {
             source,
             road: OnceLock::new(),
             road_generations: AtomicUsize::new(0),
+            frame: OnceLock::new(),
         })
     }
 
@@ -213,12 +215,35 @@ impl Pipeline {
         self.road_generations.load(Ordering::Relaxed)
     }
 
-    /// The scenario's location table (its file, or the built-in side-rail table).
+    /// The scenario's location table by `[fatigue] structure`: the frame FE model's (solved
+    /// once per pipeline), the side-rail estimate, or the table file.
     pub fn location_table(&self) -> Result<LocationTable> {
-        match &self.scenario.fatigue.locations {
-            Some(p) => LocationTable::from_csv_limited(p, self.budget.allow_large),
-            None => scenario_table(&self.scenario, None),
+        match self.scenario.fatigue.structure {
+            crate::scenario::StructureKind::Frame => Ok(self.frame_analysis()?.location_table()),
+            crate::scenario::StructureKind::Table => match &self.scenario.fatigue.locations {
+                Some(p) => LocationTable::from_csv_limited(p, self.budget.allow_large),
+                None => scenario_table(&self.scenario, None),
+            },
+            crate::scenario::StructureKind::Rails => scenario_table(&self.scenario, None),
         }
+    }
+
+    /// The scenario's frame (`[frame]`), parsed and solved for its unit-load cases on the
+    /// first call.
+    pub fn frame_analysis(&self) -> Result<&crate::frame_stage::FrameAnalysis> {
+        if let Some(f) = self.frame.get() {
+            return Ok(f);
+        }
+        let s = &self.scenario;
+        let src = crate::frame_stage::FrameSource::of(s.frame.file.as_deref())?;
+        let f = crate::frame_stage::FrameAnalysis::new(src, s.frame.torsion)?;
+        Ok(self.frame.get_or_init(|| f))
+    }
+
+    /// The report of `haulsim frame`: the scenario's frame against its truck, modes,
+    /// unit-load stresses.
+    pub fn frame_report(&self) -> Result<crate::frame_stage::FrameReport> {
+        crate::frame_stage::FrameReport::new(&self.scenario, &self.model)
     }
 
     /// The wheel inputs over the road held in memory with `bosses` (the chord slopes only:
@@ -456,6 +481,7 @@ impl Pipeline {
             0.0
         };
         let source = table.source.clone();
+        let settings = FatigueSettings::of_table(&s.fatigue, &table);
         let mut acc = LifeAccumulator::new(table, s, &self.statics)?;
         let schema = Schema::new(
             "loads",
@@ -483,7 +509,7 @@ impl Pipeline {
             lives,
             distance_m,
             table: source,
-            settings: FatigueSettings::of(&s.fatigue),
+            settings,
         })
     }
 
@@ -512,6 +538,7 @@ impl Pipeline {
         let other_bosses = if has_bosses { class_b } else { long_b };
         let table = self.location_table()?;
         let table_source = table.source.clone();
+        let settings = FatigueSettings::of_table(&s.fatigue, &table);
         let mut life = LifeAccumulator::new(table, s, &self.statics)?;
         let mut psd = PsdAccumulator::new(s.run.sample_rate)?;
         let parallel = rayon::current_num_threads() > 1;
@@ -562,7 +589,7 @@ impl Pipeline {
             lives,
             distance_m: sim.distance_m,
             table: table_source,
-            settings: FatigueSettings::of(&s.fatigue),
+            settings,
         };
         Ok(RunResult {
             road: road_report,

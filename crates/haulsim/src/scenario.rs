@@ -16,11 +16,13 @@
 //! scenario again, and [`Scenario::content_hash`] is the SHA-256 of its TOML text: the
 //! identity of a scenario, independent of the file it came from, its comments and its order.
 
+use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
+use fatigue::detail::{DetailClass, DetailLibrary};
 use fatigue::{BelowKnee, MeanStressCorrection, ParamError, ResidueRule, SnCurve, StressMeasure};
 use road::{
     BossParams, CoherenceModel, IsoPsd, ProfileInterpolation, RoadClass, RoadError, RoadParams,
@@ -47,6 +49,8 @@ struct RawScenario {
     vehicle: Option<RawVehicle>,
     #[serde(skip_serializing_if = "Option::is_none")]
     fatigue: Option<RawFatigue>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    frame: Option<RawFrame>,
     #[serde(skip_serializing_if = "Option::is_none")]
     output: Option<RawOutput>,
 }
@@ -119,6 +123,7 @@ struct RawVehicle {
     track: Option<f64>,
     spring_track: Option<f64>,
     balance_beam_inertia: Option<f64>,
+    from_frame: Option<bool>,
     front_axle: Option<RawAxle>,
     middle_axle: Option<RawAxle>,
     rear_axle: Option<RawAxle>,
@@ -138,7 +143,9 @@ struct RawAxle {
 #[derive(Debug, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 struct RawFatigue {
+    structure: Option<String>,
     locations: Option<String>,
+    combination: Option<String>,
     residue: Option<String>,
     mean_stress: Option<String>,
     ultimate_strength: Option<f64>,
@@ -146,6 +153,14 @@ struct RawFatigue {
     mean_stress_sensitivity: Option<f64>,
     hysteresis: Option<f64>,
     sn: Option<RawSn>,
+    details: Option<BTreeMap<String, DetailClass>>,
+}
+
+#[derive(Debug, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+struct RawFrame {
+    file: Option<String>,
+    torsion: Option<String>,
 }
 
 #[derive(Debug, Default, Deserialize, Serialize)]
@@ -188,6 +203,21 @@ const RESIDUES: [(&str, ResidueRule); 3] = [
 const MEAN_STRESS: [&str; 6] = ["none", "goodman", "gerber", "soderberg", "swt", "fkm"];
 const MINER: [&str; 4] = ["two-slope", "original", "elementary", "haibach"];
 const FORMATS: [(&str, FileFormat); 2] = [("csv", FileFormat::Csv), ("none", FileFormat::None)];
+const STRUCTURES: [(&str, StructureKind); 3] = [
+    ("frame", StructureKind::Frame),
+    ("rails", StructureKind::Rails),
+    ("table", StructureKind::Table),
+];
+const COMBINATIONS: [(&str, CombinationKind); 4] = [
+    ("abs-max-principal", CombinationKind::AbsMaxPrincipal),
+    ("signed-von-mises", CombinationKind::SignedVonMises),
+    ("normal", CombinationKind::Normal),
+    ("critical-plane", CombinationKind::CriticalPlane),
+];
+const TORSIONS: [(&str, frame::Torsion); 2] = [
+    ("vlasov", frame::Torsion::Vlasov),
+    ("saint-venant", frame::Torsion::SaintVenant),
+];
 const INTERPOLATIONS: [(&str, ProfileInterpolation); 2] = [
     ("cubic-spline", ProfileInterpolation::CubicSpline),
     ("pchip", ProfileInterpolation::Pchip),
@@ -256,6 +286,81 @@ impl ContactMode {
     /// The scenario name (`"unilateral"`, `"linear"`).
     pub fn name(self) -> &'static str {
         name_of(&CONTACTS, self)
+    }
+}
+
+/// `[fatigue] structure`: where the stress-influence coefficients come from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StructureKind {
+    /// The 3-D frame FE model (`[frame] file`, or the built-in 6x4 frame): inertia-relief
+    /// unit-load cases, normal and shear coefficients, an S-N detail per member.
+    Frame,
+    /// The side-rail estimate (two free-free rails, [`crate::stress::builtin_table`]).
+    Rails,
+    /// An external location table (`[fatigue] locations`).
+    Table,
+}
+
+impl StructureKind {
+    /// The scenario name (`"frame"`, `"rails"`, `"table"`).
+    pub fn name(self) -> &'static str {
+        name_of(&STRUCTURES, self)
+    }
+}
+
+/// `[fatigue] combination`: how the normal and shear stress of a recovery point become the
+/// counted scalar (tables without shear columns count the normal stress whatever is chosen).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CombinationKind {
+    /// Signed absolute maximum principal stress (the default).
+    AbsMaxPrincipal,
+    /// Von Mises stress with the sign of the abs-max principal.
+    SignedVonMises,
+    /// The normal stress only.
+    Normal,
+    /// Normal stress on planes every 10 degrees, the plane of largest damage.
+    CriticalPlane,
+}
+
+impl CombinationKind {
+    /// The scenario name (`"abs-max-principal"`, ...).
+    pub fn name(self) -> &'static str {
+        name_of(&COMBINATIONS, self)
+    }
+
+    /// The kernel's combination (`None` for the critical plane).
+    pub fn scalar(self) -> Option<fatigue::multiaxial::Combination> {
+        use fatigue::multiaxial::Combination as C;
+        match self {
+            CombinationKind::AbsMaxPrincipal => Some(C::AbsMaxPrincipal),
+            CombinationKind::SignedVonMises => Some(C::SignedVonMises),
+            CombinationKind::Normal => Some(C::Normal),
+            CombinationKind::CriticalPlane => None,
+        }
+    }
+}
+
+/// The scenario name of a torsion theory (`"vlasov"`, `"saint-venant"`).
+pub fn torsion_name(t: frame::Torsion) -> &'static str {
+    name_of(&TORSIONS, t)
+}
+
+/// `[frame]`: the frame FE model used with `[fatigue] structure = "frame"` (and by
+/// `[vehicle] from_frame`, `haulsim frame`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct FrameParams {
+    /// Frame file (TOML, `docs/frame.md`); `None` = the built-in 6x4 frame.
+    pub file: Option<PathBuf>,
+    /// Torsion theory: Vlasov (warping of open sections, the default) or St Venant.
+    pub torsion: frame::Torsion,
+}
+
+impl Default for FrameParams {
+    fn default() -> Self {
+        FrameParams {
+            file: None,
+            torsion: frame::Torsion::Vlasov,
+        }
     }
 }
 
@@ -402,8 +507,16 @@ fn fatigue_key(mut e: ParamError) -> ParamError {
 /// `[fatigue]`: the fatigue chain.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FatigueParams {
-    /// Location table CSV; `None` = the built-in side-rail table.
+    /// Where the stress coefficients come from.
+    pub structure: StructureKind,
+    /// Location table CSV (`structure = "table"`).
     pub locations: Option<PathBuf>,
+    /// How normal and shear stress become the counted scalar.
+    pub combination: CombinationKind,
+    /// S-N detail classes: the defaults with `[fatigue.details.<name>]` added or replaced.
+    pub details: DetailLibrary,
+    /// The `[fatigue.details]` entries as given (written back by the resolved scenario).
+    pub detail_overrides: BTreeMap<String, DetailClass>,
     /// Rainflow residue rule.
     pub residue: ResidueRule,
     /// Mean-stress correction, with the strength it uses.
@@ -423,7 +536,11 @@ pub struct FatigueParams {
 impl Default for FatigueParams {
     fn default() -> Self {
         FatigueParams {
+            structure: StructureKind::Rails,
             locations: None,
+            combination: CombinationKind::AbsMaxPrincipal,
+            details: DetailLibrary::defaults(),
+            detail_overrides: BTreeMap::new(),
             residue: ResidueRule::HalfCycles,
             mean_stress: MeanStressCorrection::None,
             ultimate_strength: 510.0e6,
@@ -521,6 +638,11 @@ pub struct Scenario {
     pub run: RunParams,
     /// `[fatigue]`.
     pub fatigue: FatigueParams,
+    /// `[frame]`.
+    pub frame: FrameParams,
+    /// `[vehicle] from_frame`: the sprung mass, CG and pitch and roll inertia were taken
+    /// from the frame model.
+    pub vehicle_from_frame: bool,
     /// `[output]`.
     pub output: OutputParams,
     source: Source,
@@ -545,6 +667,8 @@ impl Scenario {
             vehicle: VehicleParams::default(),
             run: RunParams::default(),
             fatigue: FatigueParams::default(),
+            frame: FrameParams::default(),
+            vehicle_from_frame: false,
             output: OutputParams::default(),
             source: Source {
                 origin: EMBEDDED_ORIGIN.to_string(),
@@ -587,12 +711,32 @@ impl Scenario {
         // Every number against its valid range first, so that no value derived from a bad
         // one takes the blame (docs/reliability.md).
         crate::plausibility::check_toml_text(text).map_err(|v| ctx.err(&v.key, v.message))?;
-        let vehicle = build_vehicle(raw.vehicle.unwrap_or_default());
+        let raw_vehicle = raw.vehicle.unwrap_or_default();
+        let vehicle_from_frame = raw_vehicle.from_frame.unwrap_or(false);
+        let mut vehicle = build_vehicle(raw_vehicle);
         let raw_road = raw.road.unwrap_or_default();
         let road_profile = build_profile(&raw_road, &ctx)?;
         let (road, road_class) = build_road(raw_road, &vehicle, &ctx)?;
         let run = build_run(raw.run.unwrap_or_default(), &ctx)?;
         let fatigue = build_fatigue(raw.fatigue.unwrap_or_default(), &ctx)?;
+        let frame = build_frame(raw.frame.unwrap_or_default(), &ctx)?;
+        if vehicle_from_frame {
+            // The four rigid-body values of the frame model; the wheelbase a + b stays.
+            let f = crate::frame_stage::FrameSource::of(frame.file.as_deref())?;
+            let p = f.mass_properties()?;
+            let base = vehicle.cg_to_front_axle + vehicle.cg_to_balance_shaft;
+            vehicle.sprung_mass = p.mass;
+            vehicle.cg_to_front_axle = p.cg[0];
+            vehicle.cg_to_balance_shaft = base - p.cg[0];
+            vehicle.pitch_inertia = p.pitch_inertia();
+            vehicle.roll_inertia = p.roll_inertia();
+            crate::plausibility::check_vehicle(&vehicle).map_err(|v| {
+                ctx.err(
+                    "vehicle.from_frame",
+                    format!("the frame {}'s mass properties: {}", f.origin, v.message),
+                )
+            })?;
+        }
         let output = build_output(raw.output.unwrap_or_default(), &ctx)?;
         let scn = Scenario {
             road,
@@ -601,6 +745,8 @@ impl Scenario {
             vehicle,
             run,
             fatigue,
+            frame,
+            vehicle_from_frame,
             output,
             source,
         };
@@ -801,11 +947,15 @@ impl Scenario {
                 track: Some(v.track),
                 spring_track: Some(v.spring_track_or_track()),
                 balance_beam_inertia: Some(v.balance_beam_inertia),
+                from_frame: Some(self.vehicle_from_frame),
                 front_axle: axle(&v.front_axle),
                 middle_axle: axle(&v.middle_axle),
                 rear_axle: axle(&v.rear_axle),
             }),
             fatigue: Some(RawFatigue {
+                structure: Some(f.structure.name().to_string()),
+                combination: Some(f.combination.name().to_string()),
+                details: Some(f.detail_overrides.clone()),
                 locations: Some(
                     f.locations
                         .as_ref()
@@ -827,6 +977,16 @@ impl Scenario {
                     cutoff_cycles: Some(s.cutoff_cycles),
                     miner: Some(miner_name(&s.below_knee).to_string()),
                 }),
+            }),
+            frame: Some(RawFrame {
+                file: Some(
+                    self.frame
+                        .file
+                        .as_ref()
+                        .map(|p| p.display().to_string())
+                        .unwrap_or_default(),
+                ),
+                torsion: Some(torsion_name(self.frame.torsion).to_string()),
             }),
             output: Some(RawOutput {
                 time_histories: Some(self.output.time_histories.name().to_string()),
@@ -1204,11 +1364,59 @@ fn build_fatigue(raw: RawFatigue, ctx: &Ctx) -> Result<FatigueParams> {
     };
     let hysteresis =
         ctx.non_negative("fatigue.hysteresis", raw.hysteresis.unwrap_or(d.hysteresis))?;
+    let locations = raw
+        .locations
+        .filter(|s| !s.trim().is_empty())
+        .map(PathBuf::from);
+    let structure = match raw.structure.as_deref() {
+        Some(v) => ctx.choice("fatigue.structure", v, &STRUCTURES)?,
+        // A table file given without a structure means the table (as before the key existed).
+        None if locations.is_some() => StructureKind::Table,
+        None => d.structure,
+    };
+    match (structure, &locations) {
+        (StructureKind::Table, None) => {
+            return Err(ctx.err(
+                "fatigue.locations",
+                "structure = \"table\" needs the location table file (fatigue.locations)",
+            ));
+        }
+        (StructureKind::Frame | StructureKind::Rails, Some(_)) => {
+            return Err(ctx.err(
+                "fatigue.locations",
+                format!(
+                    "a location table is used with structure = \"table\" only (structure is \"{}\")",
+                    structure.name()
+                ),
+            ));
+        }
+        _ => {}
+    }
+    let combination = match raw.combination.as_deref() {
+        Some(v) => ctx.choice("fatigue.combination", v, &COMBINATIONS)?,
+        None => d.combination,
+    };
+    let detail_overrides = raw.details.unwrap_or_default();
+    for (name, c) in &detail_overrides {
+        for (k, v) in [("direct_mpa", c.direct_mpa), ("shear_mpa", c.shear_mpa)] {
+            if !(v.is_finite() && (10.0..=1000.0).contains(&v)) {
+                return Err(ctx.err(
+                    &format!("fatigue.details.{name}.{k}"),
+                    format!(
+                        "expected a detail category between 10 and 1000 MPa (EN 1993-1-9 has 36-160 for direct, 80-100 for shear stress), got {v}"
+                    ),
+                ));
+            }
+        }
+    }
+    let details = DetailLibrary::with_overrides(detail_overrides.clone())
+        .map_err(|e| ctx.err(&format!("fatigue.{}", e.key), format!("expected {}", e.expected)))?;
     let fat = FatigueParams {
-        locations: raw
-            .locations
-            .filter(|s| !s.trim().is_empty())
-            .map(PathBuf::from),
+        structure,
+        locations,
+        combination,
+        details,
+        detail_overrides,
         residue,
         mean_stress,
         ultimate_strength,
@@ -1229,6 +1437,20 @@ fn build_fatigue(raw: RawFatigue, ctx: &Ctx) -> Result<FatigueParams> {
     fat.sn.curve().map_err(located)?;
     fat.mean_stress.validate().map_err(located)?;
     Ok(fat)
+}
+
+fn build_frame(raw: RawFrame, ctx: &Ctx) -> Result<FrameParams> {
+    let d = FrameParams::default();
+    Ok(FrameParams {
+        file: raw
+            .file
+            .filter(|s| !s.trim().is_empty())
+            .map(PathBuf::from),
+        torsion: match raw.torsion.as_deref() {
+            Some(t) => ctx.choice("frame.torsion", t, &TORSIONS)?,
+            None => d.torsion,
+        },
+    })
 }
 
 fn build_output(raw: RawOutput, ctx: &Ctx) -> Result<OutputParams> {

@@ -19,6 +19,10 @@ use crate::error::{Error, Result};
 
 /// Suffix of an influence-coefficient column.
 pub const COEFF_SUFFIX: &str = "_Pa_per_N";
+/// Suffix of a shear-stress influence-coefficient column (`FSA_shear_Pa_per_N`).
+pub const SHEAR_SUFFIX: &str = "_shear_Pa_per_N";
+/// Name of the optional S-N detail column.
+pub const DETAIL_COLUMN: &str = "detail";
 
 /// One frame location.
 #[derive(Debug, Clone, PartialEq)]
@@ -35,6 +39,11 @@ pub struct Location {
     pub z: f64,
     /// Stress per unit load, one per channel of the table [Pa/N].
     pub coeff: Vec<f64>,
+    /// Shear stress per unit load at the same point, one per channel [Pa/N]; empty when the
+    /// table has no shear columns (the normal stress alone is counted).
+    pub shear: Vec<f64>,
+    /// S-N detail class name (`[fatigue.details.<name>]`); empty = the `[fatigue.sn]` curve.
+    pub detail: String,
 }
 
 /// Influence coefficients of a set of locations.
@@ -112,14 +121,43 @@ impl LocationTable {
                 }
             }
         }
-        let mut channels = Vec::new();
-        for h in headers.iter().skip(fixed.len()) {
+        // After the fixed columns: an optional `detail` column, the normal-stress columns
+        // `<CH>_Pa_per_N` and optionally one shear column `<CH>_shear_Pa_per_N` per channel.
+        let mut channels: Vec<String> = Vec::new();
+        let mut normal_col: Vec<usize> = Vec::new();
+        let mut shear_cols: Vec<(String, usize)> = Vec::new();
+        let mut detail_col = None;
+        for (i, h) in headers.iter().enumerate().skip(fixed.len()) {
+            if h == DETAIL_COLUMN {
+                if detail_col.is_some() {
+                    return Err(Error::input_at(
+                        path,
+                        Some(header_line),
+                        Some(h),
+                        "repeated column",
+                    ));
+                }
+                detail_col = Some(i);
+                continue;
+            }
+            if let Some(ch) = h.strip_suffix(SHEAR_SUFFIX) {
+                if ch.is_empty() || shear_cols.iter().any(|(c, _)| c == ch) {
+                    return Err(Error::input_at(
+                        path,
+                        Some(header_line),
+                        Some(h),
+                        "empty or repeated channel",
+                    ));
+                }
+                shear_cols.push((ch.to_string(), i));
+                continue;
+            }
             let ch = h.strip_suffix(COEFF_SUFFIX).ok_or_else(|| {
                 Error::input_at(
                     path,
                     Some(header_line),
                     Some(&quote(h)),
-                    format!("expected a coefficient column named <CHANNEL>{COEFF_SUFFIX}, e.g. FSA{COEFF_SUFFIX}"),
+                    format!("expected a coefficient column named <CHANNEL>{COEFF_SUFFIX} (or <CHANNEL>{SHEAR_SUFFIX}, or `{DETAIL_COLUMN}`), e.g. FSA{COEFF_SUFFIX}"),
                 )
             })?;
             if ch.is_empty() || channels.iter().any(|c| c == ch) {
@@ -131,12 +169,38 @@ impl LocationTable {
                 ));
             }
             channels.push(ch.to_string());
+            normal_col.push(i);
         }
         if channels.is_empty() {
             return Err(Error::input(
                 path,
                 "no coefficient columns (<CHANNEL>_Pa_per_N)",
             ));
+        }
+        // Shear columns: none, or exactly one per channel.
+        let mut shear_col: Vec<usize> = Vec::new();
+        if !shear_cols.is_empty() {
+            for c in &channels {
+                match shear_cols.iter().find(|(s, _)| s == c) {
+                    Some((_, i)) => shear_col.push(*i),
+                    None => {
+                        return Err(Error::input_at(
+                            path,
+                            Some(header_line),
+                            Some(&format!("{c}{SHEAR_SUFFIX}")),
+                            format!("missing column: a table with shear columns needs one per channel ({})", channels.join(", ")),
+                        ));
+                    }
+                }
+            }
+            if let Some((c, _)) = shear_cols.iter().find(|(s, _)| !channels.contains(s)) {
+                return Err(Error::input_at(
+                    path,
+                    Some(header_line),
+                    Some(&format!("{c}{SHEAR_SUFFIX}")),
+                    format!("shear column without the normal-stress column {c}{COEFF_SUFFIX}"),
+                ));
+            }
         }
         let mut locations: Vec<Location> = Vec::new();
         let mut names = std::collections::HashSet::new();
@@ -196,8 +260,13 @@ impl LocationTable {
                     format!("location `{}` repeated", quote(&name)),
                 ));
             }
-            let coeff = (fixed.len()..headers.len())
-                .map(num)
+            let coeff = normal_col
+                .iter()
+                .map(|&i| num(i))
+                .collect::<Result<Vec<f64>>>()?;
+            let shear = shear_col
+                .iter()
+                .map(|&i| num(i))
                 .collect::<Result<Vec<f64>>>()?;
             locations.push(Location {
                 name,
@@ -206,6 +275,11 @@ impl LocationTable {
                 y: num(3)?,
                 z: num(4)?,
                 coeff,
+                shear,
+                detail: detail_col
+                    .and_then(|i| rec.get(i))
+                    .unwrap_or("")
+                    .to_string(),
             });
         }
         if locations.is_empty() {
@@ -221,16 +295,47 @@ impl LocationTable {
         })
     }
 
-    /// Writes the table as CSV text.
+    /// Whether the locations carry shear coefficients.
+    pub fn has_shear(&self) -> bool {
+        self.locations.first().is_some_and(|l| !l.shear.is_empty())
+    }
+
+    /// Whether any location names an S-N detail class.
+    pub fn has_details(&self) -> bool {
+        self.locations.iter().any(|l| !l.detail.is_empty())
+    }
+
+    /// Writes the table as CSV text (`detail` and shear columns when the table has them);
+    /// parsing it gives the same table.
     pub fn to_csv(&self) -> String {
         let mut s = String::from("location,region,x_m,y_m,z_m");
+        let details = self.has_details();
+        let shear = self.has_shear();
+        if details {
+            s.push_str(&format!(",{DETAIL_COLUMN}"));
+        }
         for c in &self.channels {
             s.push_str(&format!(",{c}{COEFF_SUFFIX}"));
         }
+        if shear {
+            for c in &self.channels {
+                s.push_str(&format!(",{c}{SHEAR_SUFFIX}"));
+            }
+        }
         s.push('\n');
         for l in &self.locations {
-            s.push_str(&format!("{},{},{},{},{}", l.name, l.region, l.x, l.y, l.z));
-            for c in &l.coeff {
+            s.push_str(&format!(
+                "{},{},{},{},{}",
+                crate::life::csv_text(&l.name),
+                crate::life::csv_text(&l.region),
+                l.x,
+                l.y,
+                l.z
+            ));
+            if details {
+                s.push_str(&format!(",{}", crate::life::csv_text(&l.detail)));
+            }
+            for c in l.coeff.iter().chain(if shear { &l.shear[..] } else { &[] }) {
                 s.push_str(&format!(",{c:e}"));
             }
             s.push('\n');
@@ -448,6 +553,8 @@ pub fn builtin_table(a: f64, b: f64) -> LocationTable {
                     y,
                     z,
                     coeff,
+                    shear: Vec::new(),
+                    detail: String::new(),
                 });
             }
         }
