@@ -98,9 +98,14 @@ fn run_on_a_short_road_writes_every_file_and_a_summary() {
             "{f} has a comment line"
         );
     }
-    // 48 built-in locations.
+    // The built-in frame's recovery points, one row each (the header, then as many rows as
+    // the frame's location table, which `haulsim frame` writes).
     let dmg = std::fs::read_to_string(d.path().join("out/damage.csv")).unwrap();
-    assert_eq!(dmg.lines().count(), 49);
+    let o = haulsim(&["frame", "--config", "s.toml", "--out", "fr"], d.path());
+    assert!(o.status.success(), "{:?}", text(&o));
+    let locs = std::fs::read_to_string(d.path().join("fr/locations.csv")).unwrap();
+    assert_eq!(dmg.lines().count(), locs.lines().count());
+    assert!(dmg.lines().count() > 1000, "{}", dmg.lines().count());
     // No staging directory is left.
     let names: Vec<String> = std::fs::read_dir(d.path().join("out"))
         .unwrap()
@@ -521,7 +526,12 @@ fn fatigue_rejects_mismatched_tables_without_partial_output() {
 #[test]
 fn val_study_reproduces_the_papers_trends_on_a_short_road() {
     let d = tempfile::tempdir().unwrap();
-    write(d.path(), "s.toml", "[road]\nlength = 300.0\n");
+    // The paper's trends with the side-rail estimate (its study of the balance-shaft area).
+    write(
+        d.path(),
+        "s.toml",
+        "[road]\nlength = 300.0\n[fatigue]\nstructure = \"rails\"\n",
+    );
     let o = haulsim(&["study", "--config", "s.toml", "--out", "st"], d.path());
     assert!(o.status.success(), "{:?}", text(&o));
     let csv = std::fs::read_to_string(d.path().join("st/study.csv")).unwrap();

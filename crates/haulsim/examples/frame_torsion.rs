@@ -9,7 +9,11 @@ use haulsim::{NoProgress, Pipeline, RunSinks, Scenario};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
-    let length: f64 = args.get(1).map(|s| s.parse()).transpose()?.unwrap_or(1000.0);
+    let length: f64 = args
+        .get(1)
+        .map(|s| s.parse())
+        .transpose()?
+        .unwrap_or(1000.0);
     let height: f64 = args.get(2).map(|s| s.parse()).transpose()?.unwrap_or(0.04);
     let mut rows = Vec::new();
     for torsion in ["vlasov", "saint-venant"] {

@@ -679,8 +679,13 @@ fn life_panel<DB: DrawingBackend>(
     draw_region_labels(&mut c, p.view, &segs, label_skip, &mut placed)?;
     let maxz = d.top_view_max_z;
     let view = p.view;
-    draw_markers(&mut c, p.view, weakest, &|q| {
-        view != View::Top || q.pos[2] <= maxz + 0.2
+    // The underside view shows the zoomed x range only (the chart's axis may be wider to
+    // keep the scale equal): points outside it are not in that view.
+    let (zx0, zx1) = (d.zoom_x - d.zoom_half_length, d.zoom_x + d.zoom_half_length);
+    draw_markers(&mut c, p.view, weakest, &|q| match view {
+        View::Top => q.pos[2] <= maxz + 0.2,
+        View::Under => q.pos[0] >= zx0 - 0.05 && q.pos[0] <= zx1 + 0.05,
+        View::Side => true,
     })?;
     Ok(())
 }

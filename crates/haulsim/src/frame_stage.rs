@@ -13,7 +13,9 @@ use std::path::{Path, PathBuf};
 use serde::Serialize;
 
 use crate::error::{Error, Result};
-use crate::frame_check::{BUILTIN_FRAME_6X4, BUILTIN_FRAME_ORIGIN, FrameFile, MassCheck, MassProperties};
+use crate::frame_check::{
+    BUILTIN_FRAME_6X4, BUILTIN_FRAME_ORIGIN, FrameFile, MassCheck, MassProperties,
+};
 use crate::frame_plot::{FrameDrawing, LifePoint, Segment};
 use crate::life::LocationLife;
 use crate::scenario::torsion_name;
@@ -98,7 +100,8 @@ impl FrameSource {
 
     /// haulsim's reader of the same file (mass check and drawings).
     pub fn file(&self) -> Result<FrameFile> {
-        FrameFile::parse(&self.text, &self.origin).map_err(|e| Error::input(self.err_path(), e.to_string()))
+        FrameFile::parse(&self.text, &self.origin)
+            .map_err(|e| Error::input(self.err_path(), e.to_string()))
     }
 
     /// The rigid-body mass properties of the frame.
@@ -339,9 +342,11 @@ impl FrameAnalysis {
         // Roll rotation rx of the frame's front-most and rear-most user nodes on the rails,
         // taken as the mean rx of the user nodes within 5 cm of the extreme x.
         let xs: Vec<f64> = m.nodes.iter().map(|n| n.pos[0]).collect();
-        let (lo, hi) = xs.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
-            (a.min(x), b.max(x))
-        });
+        let (lo, hi) = xs
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+                (a.min(x), b.max(x))
+            });
         let (a, b) = (&self.unit.cases[ia], &self.unit.cases[ib]);
         let rx = |x0: f64| {
             let idx: Vec<usize> = (0..m.nodes.len())
@@ -532,9 +537,7 @@ impl std::fmt::Display for FrameReport {
             }
             writeln!(f)?;
         }
-        for w in &self.warnings {
-            writeln!(f, "warning: {w}")?;
-        }
+        // The warnings are not part of the text: the command prints them on stderr.
         Ok(())
     }
 }

@@ -536,7 +536,7 @@ pub struct FatigueParams {
 impl Default for FatigueParams {
     fn default() -> Self {
         FatigueParams {
-            structure: StructureKind::Rails,
+            structure: StructureKind::Frame,
             locations: None,
             combination: CombinationKind::AbsMaxPrincipal,
             details: DetailLibrary::defaults(),
@@ -1409,8 +1409,12 @@ fn build_fatigue(raw: RawFatigue, ctx: &Ctx) -> Result<FatigueParams> {
             }
         }
     }
-    let details = DetailLibrary::with_overrides(detail_overrides.clone())
-        .map_err(|e| ctx.err(&format!("fatigue.{}", e.key), format!("expected {}", e.expected)))?;
+    let details = DetailLibrary::with_overrides(detail_overrides.clone()).map_err(|e| {
+        ctx.err(
+            &format!("fatigue.{}", e.key),
+            format!("expected {}", e.expected),
+        )
+    })?;
     let fat = FatigueParams {
         structure,
         locations,
@@ -1442,10 +1446,7 @@ fn build_fatigue(raw: RawFatigue, ctx: &Ctx) -> Result<FatigueParams> {
 fn build_frame(raw: RawFrame, ctx: &Ctx) -> Result<FrameParams> {
     let d = FrameParams::default();
     Ok(FrameParams {
-        file: raw
-            .file
-            .filter(|s| !s.trim().is_empty())
-            .map(PathBuf::from),
+        file: raw.file.filter(|s| !s.trim().is_empty()).map(PathBuf::from),
         torsion: match raw.torsion.as_deref() {
             Some(t) => ctx.choice("frame.torsion", t, &TORSIONS)?,
             None => d.torsion,

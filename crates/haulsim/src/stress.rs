@@ -188,7 +188,10 @@ impl LocationTable {
                             path,
                             Some(header_line),
                             Some(&format!("{c}{SHEAR_SUFFIX}")),
-                            format!("missing column: a table with shear columns needs one per channel ({})", channels.join(", ")),
+                            format!(
+                                "missing column: a table with shear columns needs one per channel ({})",
+                                channels.join(", ")
+                            ),
                         ));
                     }
                 }

@@ -29,19 +29,33 @@ fn weakest(h: f64, torsion: &str) -> (String, String, f64) {
 /// libm on another platform).
 #[test]
 fn regress_default_frame_weakest_region_h004_h012() {
-    for (h, loc, region, damage) in PINS {
-        let (l, r, d) = weakest(h, "vlasov");
-        assert_eq!((l.as_str(), r.as_str()), (loc, region), "H = {h}: damage {d:e}");
+    let got: Vec<(String, String, f64)> = PINS.iter().map(|p| weakest(p.0, "vlasov")).collect();
+    for ((h, loc, region, damage), (l, r, d)) in PINS.iter().zip(&got) {
+        assert_eq!(
+            (l.as_str(), r.as_str()),
+            (*loc, *region),
+            "H = {h}: damage {d:e}; all: {got:?}"
+        );
         assert!(
             (d / damage - 1.0).abs() < 1e-9,
-            "H = {h}: damage {d:e}, pinned {damage:e}"
+            "H = {h}: damage {d:e}, pinned {damage:e}; all: {got:?}"
         );
     }
 }
 
 const PINS: [(f64, &str, &str, f64); 2] = [
-    (0.04, "PIN_LOC_004", "PIN_REGION_004", 1.0),
-    (0.12, "PIN_LOC_012", "PIN_REGION_012", 1.0),
+    (
+        0.04,
+        "subframe_R_10/1/j/tip_top",
+        "subframe",
+        7.570909629536986e-4,
+    ),
+    (
+        0.12,
+        "subframe_R_10/1/j/tip_top",
+        "subframe",
+        1.2637508135000065e-2,
+    ),
 ];
 
 /// The frame's location table written as CSV (`haulsim frame` writes it as locations.csv)
@@ -52,10 +66,8 @@ fn frame_table_file_reproduces_the_frame_run() {
     let dir = std::env::temp_dir().join(format!("haulsim-frame-table-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let road = "[road]\nlength = 120.0\nseed = 3\n";
-    let frame = Pipeline::new(scenario(&format!(
-        "{road}[fatigue]\nstructure = \"frame\""
-    )))
-    .unwrap();
+    let frame =
+        Pipeline::new(scenario(&format!("{road}[fatigue]\nstructure = \"frame\""))).unwrap();
     let table = frame.location_table().unwrap();
     assert!(table.has_shear() && table.has_details());
     let path = dir.join("locations.csv");
@@ -63,7 +75,10 @@ fn frame_table_file_reproduces_the_frame_run() {
     let back = haulsim::stress::LocationTable::from_csv(&path).unwrap();
     assert_eq!(back.locations.len(), table.locations.len());
     for (a, b) in back.locations.iter().zip(&table.locations) {
-        assert_eq!((&a.name, &a.region, &a.detail), (&b.name, &b.region, &b.detail));
+        assert_eq!(
+            (&a.name, &a.region, &a.detail),
+            (&b.name, &b.region, &b.detail)
+        );
         // `{:e}` prints the shortest representation that reads back exactly.
         assert_eq!(a.coeff, b.coeff);
         assert_eq!(a.shear, b.shear);
@@ -95,9 +110,26 @@ fn vehicle_from_frame_takes_the_four_values() {
     assert_eq!(s.vehicle.roll_inertia, p.roll_inertia());
     let base = d.vehicle.cg_to_front_axle + d.vehicle.cg_to_balance_shaft;
     assert!((s.vehicle.cg_to_front_axle + s.vehicle.cg_to_balance_shaft - base).abs() < 1e-12);
-    // The resolved scenario reads back to the same values.
+    // The resolved scenario reads back to the same values (it states the spring track, which
+    // the source left to default to the track).
     let again = Scenario::from_toml(&s.resolved_toml(), "resolved").unwrap();
-    assert_eq!(again.vehicle, s.vehicle);
+    assert!(again.vehicle_from_frame);
+    assert_eq!(
+        (
+            again.vehicle.sprung_mass,
+            again.vehicle.cg_to_front_axle,
+            again.vehicle.cg_to_balance_shaft,
+            again.vehicle.pitch_inertia,
+            again.vehicle.roll_inertia
+        ),
+        (
+            s.vehicle.sprung_mass,
+            s.vehicle.cg_to_front_axle,
+            s.vehicle.cg_to_balance_shaft,
+            s.vehicle.pitch_inertia,
+            s.vehicle.roll_inertia
+        )
+    );
     assert_eq!(again.content_hash(), s.content_hash());
 }
 
@@ -122,12 +154,16 @@ fn frame_keys_are_checked() {
         assert_eq!(e.exit_code(), 2, "{text}: {e}");
         assert!(e.to_string().contains(key), "{text}: {e}");
     }
-    for text in ["[frame]\nfile = \"x.toml\"\nshape = 1", "[fatigue.details.x]\ndirect_mpa = 90.0\nshear_mpa = 100.0\nslope = 3.0"] {
+    for text in [
+        "[frame]\nfile = \"x.toml\"\nshape = 1",
+        "[fatigue.details.x]\ndirect_mpa = 90.0\nshear_mpa = 100.0\nslope = 3.0",
+    ] {
         let e = Scenario::from_toml(text, "t.toml").unwrap_err();
         assert_eq!(e.exit_code(), 2, "{text}: {e}");
     }
     // A frame file that does not exist, and one with a channel that is not a load.
-    let scn = scenario("[fatigue]\nstructure = \"frame\"\n[frame]\nfile = \"/nonexistent/frame.toml\"");
+    let scn =
+        scenario("[fatigue]\nstructure = \"frame\"\n[frame]\nfile = \"/nonexistent/frame.toml\"");
     let e = Pipeline::new(scn).unwrap().location_table().unwrap_err();
     assert_eq!(e.exit_code(), 2, "{e}");
     assert!(e.to_string().contains("/nonexistent/frame.toml"), "{e}");
@@ -187,7 +223,12 @@ fn combinations_on_a_table_with_shear() {
             x.0,
             n.0
         );
-        assert!(x.1 > n.1, "{name}: shear adds damage: {:e} vs {:e}", x.1, n.1);
+        assert!(
+            x.1 > n.1,
+            "{name}: shear adds damage: {:e} vs {:e}",
+            x.1,
+            n.1
+        );
     }
     let _ = std::fs::remove_dir_all(&dir);
 }

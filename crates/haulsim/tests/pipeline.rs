@@ -6,14 +6,14 @@ use haulsim::{
     SelectColumns,
 };
 
-/// The default scenario (3 km, paper sample 1), weakest location's damage over the run,
-/// pinned to its bits: the value `haulsim run` printed into `damage.csv` before the pipeline
-/// became a library (`6.793683438011259e-6` for `L_shaft_bracket_bottom`). Any change of
-/// road, simulation, stress or counting changes it.
+/// The default scenario (3 km, paper sample 1) with the side-rail estimate, weakest
+/// location's damage over the run, pinned to its bits: the value `haulsim run` printed into
+/// `damage.csv` before the pipeline became a library (`6.793683438011259e-6` for
+/// `L_shaft_bracket_bottom`). Any change of road, simulation, stress or counting changes it.
 #[test]
 fn regress_default_run_weakest_damage() {
     let scn = Scenario::from_toml(
-        "[output]\ntime_histories = \"none\"\nroad_files = \"none\"\n",
+        "[fatigue]\nstructure = \"rails\"\n[output]\ntime_histories = \"none\"\nroad_files = \"none\"\n",
         "test",
     )
     .unwrap();
