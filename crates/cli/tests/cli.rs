@@ -687,7 +687,9 @@ fn streamed_lives_without_time_histories_equal_fatigue_from_the_written_loads() 
         damage_column(&d.path().join("a/damage.csv")),
         damage_column(&d.path().join("f/damage.csv")),
     );
-    assert_eq!(a.len(), 48);
+    // Every recovery point of the built-in frame, the same in both.
+    assert_eq!(a.len(), f.len());
+    assert!(a.len() > 1000, "{}", a.len());
     // loads.csv holds round-trip decimals, so the lives are the same numbers; 1e-9 relative.
     for (x, y) in a.iter().zip(&f) {
         assert!((x - y).abs() <= 1e-9 * x.abs(), "{x} vs {y}");
