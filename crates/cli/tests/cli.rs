@@ -1121,3 +1121,110 @@ fn measured_profile_road_runs_and_bad_profile_exits_2() {
     );
     assert!(!d.path().join("bad").join("loads.csv").exists());
 }
+
+/// A small frame file for `haulsim frame`: an L of two channels, one load channel.
+const SMALL_FRAME: &str = r#"
+[material]
+E = 2.1e11
+G = 8.08e10
+density = 7850.0
+[[section]]
+name = "rail"
+shape = "channel"
+h = 0.300
+b = 0.080
+t_web = 0.008
+t_flange = 0.008
+[[node]]
+id = "A"
+x = 0.0
+y = 0.0
+z = 0.0
+[[node]]
+id = "B"
+x = 2.0
+y = 0.0
+z = 0.0
+[[node]]
+id = "C"
+x = 2.0
+y = 1.0
+z = 0.0
+[[member]]
+id = "m1"
+from = "A"
+to = "B"
+section = "rail"
+region = "side rail"
+[[member]]
+id = "m2"
+from = "B"
+to = "C"
+section = "rail"
+region = "crossmember"
+[[load]]
+channel = "FSA"
+node = "A"
+direction = [0.0, 0.0, 1.0]
+"#;
+
+/// `haulsim frame` with a user frame: the report, `--json` with the structure the docs give,
+/// and every item of the bad-input list refused with exit 2, naming the item.
+#[test]
+fn frame_command_reports_and_refuses_bad_frames() {
+    let d = tempfile::tempdir().unwrap();
+    write(d.path(), "f.toml", SMALL_FRAME);
+    write(d.path(), "s.toml", "[frame]\nfile = \"f.toml\"\n");
+    let o = haulsim(
+        &["frame", "--config", "s.toml", "--out", "fr", "--json"],
+        d.path(),
+    );
+    let (stdout, stderr) = text(&o);
+    assert!(o.status.success(), "{stdout}\n{stderr}");
+    // The frame's mass is far from the truck's: warned on stderr.
+    assert!(stderr.contains("more than 5 %"), "{stderr}");
+    let j: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    for k in [
+        "nodes", "members", "sections", "masses", "modes_hz", "cases",
+    ] {
+        assert!(j.get(k).is_some(), "--json lacks {k}");
+    }
+    let case = &j["cases"][0];
+    assert_eq!(case["channel"], "FSA");
+    assert_eq!(
+        case["displacements"]["A"].as_array().unwrap().len() >= 6,
+        true
+    );
+    assert_eq!(
+        case["end_forces"]["m1"]["i"].as_array().unwrap().len() >= 6,
+        true
+    );
+    for f in ["frame.png", "locations.csv", "frame.json"] {
+        assert!(d.path().join("fr").join(f).exists(), "{f}");
+    }
+    for (from, to, named) in [
+        (
+            "region = \"side rail\"",
+            "region = \"side rail\"\ncolour = 1",
+            "colour",
+        ),
+        ("to = \"B\"", "to = \"X\"", "X"),
+        ("y = 1.0", "y = 0.0", "m2"),
+        (
+            "region = \"side rail\"",
+            "region = \"side rail\"\nup = [1.0, 0.0, 0.0]",
+            "m1",
+        ),
+        ("t_web = 0.008", "t_web = -0.008", "t_web"),
+        ("channel = \"FSA\"", "channel = \"FXX\"", "FXX"),
+    ] {
+        let bad = SMALL_FRAME.replacen(from, to, 1);
+        assert_ne!(bad, SMALL_FRAME);
+        write(d.path(), "f.toml", &bad);
+        let o = haulsim(&["frame", "--config", "s.toml", "--out", "bad"], d.path());
+        let (_, stderr) = text(&o);
+        assert_eq!(o.status.code(), Some(2), "{to}: {stderr}");
+        assert!(stderr.contains(named), "{to}: {stderr}");
+        assert!(stderr.contains("f.toml"), "{to}: {stderr}");
+    }
+}
