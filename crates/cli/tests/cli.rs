@@ -98,9 +98,14 @@ fn run_on_a_short_road_writes_every_file_and_a_summary() {
             "{f} has a comment line"
         );
     }
-    // 48 built-in locations.
+    // The built-in frame's recovery points, one row each (the header, then as many rows as
+    // the frame's location table, which `haulsim frame` writes).
     let dmg = std::fs::read_to_string(d.path().join("out/damage.csv")).unwrap();
-    assert_eq!(dmg.lines().count(), 49);
+    let o = haulsim(&["frame", "--config", "s.toml", "--out", "fr"], d.path());
+    assert!(o.status.success(), "{:?}", text(&o));
+    let locs = std::fs::read_to_string(d.path().join("fr/locations.csv")).unwrap();
+    assert_eq!(dmg.lines().count(), locs.lines().count());
+    assert!(dmg.lines().count() > 1000, "{}", dmg.lines().count());
     // No staging directory is left.
     let names: Vec<String> = std::fs::read_dir(d.path().join("out"))
         .unwrap()
@@ -521,7 +526,12 @@ fn fatigue_rejects_mismatched_tables_without_partial_output() {
 #[test]
 fn val_study_reproduces_the_papers_trends_on_a_short_road() {
     let d = tempfile::tempdir().unwrap();
-    write(d.path(), "s.toml", "[road]\nlength = 300.0\n");
+    // The paper's trends with the side-rail estimate (its study of the balance-shaft area).
+    write(
+        d.path(),
+        "s.toml",
+        "[road]\nlength = 300.0\n[fatigue]\nstructure = \"rails\"\n",
+    );
     let o = haulsim(&["study", "--config", "s.toml", "--out", "st"], d.path());
     assert!(o.status.success(), "{:?}", text(&o));
     let csv = std::fs::read_to_string(d.path().join("st/study.csv")).unwrap();
@@ -677,7 +687,9 @@ fn streamed_lives_without_time_histories_equal_fatigue_from_the_written_loads() 
         damage_column(&d.path().join("a/damage.csv")),
         damage_column(&d.path().join("f/damage.csv")),
     );
-    assert_eq!(a.len(), 48);
+    // Every recovery point of the built-in frame, the same in both.
+    assert_eq!(a.len(), f.len());
+    assert!(a.len() > 1000, "{}", a.len());
     // loads.csv holds round-trip decimals, so the lives are the same numbers; 1e-9 relative.
     for (x, y) in a.iter().zip(&f) {
         assert!((x - y).abs() <= 1e-9 * x.abs(), "{x} vs {y}");
@@ -1108,4 +1120,111 @@ fn measured_profile_road_runs_and_bad_profile_exits_2() {
         "{stderr}"
     );
     assert!(!d.path().join("bad").join("loads.csv").exists());
+}
+
+/// A small frame file for `haulsim frame`: an L of two channels, one load channel.
+const SMALL_FRAME: &str = r#"
+[material]
+E = 2.1e11
+G = 8.08e10
+density = 7850.0
+[[section]]
+name = "rail"
+shape = "channel"
+h = 0.300
+b = 0.080
+t_web = 0.008
+t_flange = 0.008
+[[node]]
+id = "A"
+x = 0.0
+y = 0.0
+z = 0.0
+[[node]]
+id = "B"
+x = 2.0
+y = 0.0
+z = 0.0
+[[node]]
+id = "C"
+x = 2.0
+y = 1.0
+z = 0.0
+[[member]]
+id = "m1"
+from = "A"
+to = "B"
+section = "rail"
+region = "side rail"
+[[member]]
+id = "m2"
+from = "B"
+to = "C"
+section = "rail"
+region = "crossmember"
+[[load]]
+channel = "FSA"
+node = "A"
+direction = [0.0, 0.0, 1.0]
+"#;
+
+/// `haulsim frame` with a user frame: the report, `--json` with the structure the docs give,
+/// and every item of the bad-input list refused with exit 2, naming the item.
+#[test]
+fn frame_command_reports_and_refuses_bad_frames() {
+    let d = tempfile::tempdir().unwrap();
+    write(d.path(), "f.toml", SMALL_FRAME);
+    write(d.path(), "s.toml", "[frame]\nfile = \"f.toml\"\n");
+    let o = haulsim(
+        &["frame", "--config", "s.toml", "--out", "fr", "--json"],
+        d.path(),
+    );
+    let (stdout, stderr) = text(&o);
+    assert!(o.status.success(), "{stdout}\n{stderr}");
+    // The frame's mass is far from the truck's: warned on stderr.
+    assert!(stderr.contains("more than 5 %"), "{stderr}");
+    let j: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    for k in [
+        "nodes", "members", "sections", "masses", "modes_hz", "cases",
+    ] {
+        assert!(j.get(k).is_some(), "--json lacks {k}");
+    }
+    let case = &j["cases"][0];
+    assert_eq!(case["channel"], "FSA");
+    assert_eq!(
+        case["displacements"]["A"].as_array().unwrap().len() >= 6,
+        true
+    );
+    assert_eq!(
+        case["end_forces"]["m1"]["i"].as_array().unwrap().len() >= 6,
+        true
+    );
+    for f in ["frame.png", "locations.csv", "frame.json"] {
+        assert!(d.path().join("fr").join(f).exists(), "{f}");
+    }
+    for (from, to, named) in [
+        (
+            "region = \"side rail\"",
+            "region = \"side rail\"\ncolour = 1",
+            "colour",
+        ),
+        ("to = \"B\"", "to = \"X\"", "X"),
+        ("y = 1.0", "y = 0.0", "m2"),
+        (
+            "region = \"side rail\"",
+            "region = \"side rail\"\nup = [1.0, 0.0, 0.0]",
+            "m1",
+        ),
+        ("t_web = 0.008", "t_web = -0.008", "t_web"),
+        ("channel = \"FSA\"", "channel = \"FXX\"", "FXX"),
+    ] {
+        let bad = SMALL_FRAME.replacen(from, to, 1);
+        assert_ne!(bad, SMALL_FRAME);
+        write(d.path(), "f.toml", &bad);
+        let o = haulsim(&["frame", "--config", "s.toml", "--out", "bad"], d.path());
+        let (_, stderr) = text(&o);
+        assert_eq!(o.status.code(), Some(2), "{to}: {stderr}");
+        assert!(stderr.contains(named), "{to}: {stderr}");
+        assert!(stderr.contains("f.toml"), "{to}: {stderr}");
+    }
 }
