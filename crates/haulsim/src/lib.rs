@@ -103,7 +103,7 @@ pub use scenario::{
 pub use sha256::sha256_hex;
 pub use sim_stage::{LiftOff, NamedStatics, NamedStats, SimReport, WheelContact};
 pub use sink::{
-    ChannelStats, Chunk, Column, CsvSink, NumberFormat, RecordSink, Schema, SelectColumns,
+    ChannelStats, Chunk, Column, CsvSink, NumberFormat, RecordSink, RowStats, Schema, SelectColumns,
     StatisticsSink,
 };
 pub use study_stage::{HEIGHTS, RATIOS, StudyCase, StudyTable};

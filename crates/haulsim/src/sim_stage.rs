@@ -8,7 +8,7 @@ use crate::error::Result;
 use crate::loads::{BEARING_NAMES, LOAD_COLUMNS, loads_schema};
 use crate::progress::Progress;
 use crate::scenario::{ContactMode, Scenario, hold_name, horizontal_load_name};
-use crate::sink::{ChannelStats, ColumnBuffer, RecordSink};
+use crate::sink::{ChannelStats, ColumnBuffer, RecordSink, RowStats};
 use crate::wheels::{CHUNK, WheelSource, wheel_columns, wheel_schema};
 use road::WheelChunk;
 use vehicle::{
@@ -247,8 +247,8 @@ pub(crate) fn simulate_pass(
         w.begin(&wheel_schema(1.0 / dt))?;
     }
     let total = source.samples();
-    let n_stats = vehicle::N_CSV_COLUMNS - 1;
-    let mut stats = vec![ChannelStats::default(); n_stats];
+    let mut stats = RowStats::<{ vehicle::N_CSV_COLUMNS_CONTACT }>::new(vehicle::N_CSV_COLUMNS);
+    let mut rows: Vec<[f64; vehicle::N_CSV_COLUMNS_CONTACT]> = Vec::with_capacity(CHUNK);
     let mut lift = LiftOffDetector::new(statics);
     let mut buf = ColumnBuffer::new(LOAD_COLUMNS.len(), CHUNK);
     let mut wbuf = ColumnBuffer::new(13, CHUNK);
@@ -275,24 +275,23 @@ pub(crate) fn simulate_pass(
             wbuf.start = samples as u64;
             w.chunk(&wbuf.chunk())?;
         }
-        buf.clear();
-        buf.start = samples as u64;
         // The chord slopes (tan of the grounding angles) are passed as such: no `tan` of an
         // `atan` per step, and the horizontal loads do not depend on the platform's libm.
-        let keep = !sinks.is_empty();
+        // The records go into a row buffer (one block copy per record); the statistics are
+        // accumulated per chunk across the columns (RowStats), not per record, and the
+        // columns for the sinks are transposed from the rows only when a sink listens.
+        rows.clear();
         sim.run(&wheels.q, &wheels.dq, &wheels.slope, &mut |rec: &Record| {
-            let vals = rec.csv_values_contact();
-            for (s, v) in stats.iter_mut().zip(&vals[1..=n_stats]) {
-                s.push(*v);
-            }
-            if keep {
-                buf.push_row(&vals);
-            }
+            rows.push(rec.csv_values_contact());
             lift.push(rec);
             last_t = rec.t;
         })
         .map_err(sim_err)?;
-        if keep {
+        stats.push_rows(&rows);
+        if !sinks.is_empty() {
+            buf.clear();
+            buf.start = samples as u64;
+            buf.push_rows(&rows);
             let chunk = buf.chunk();
             for s in sinks.iter_mut() {
                 s.chunk(&chunk)?;
@@ -309,9 +308,7 @@ pub(crate) fn simulate_pass(
         w.finish()?;
     }
     lift.finish();
-    for s in stats.iter_mut() {
-        s.finish();
-    }
+    let stats = stats.finish();
     let lift_off = lift.into_events();
     let contact_stats = sim.contact_stats();
     if let Some(cs) = &contact_stats {

@@ -450,6 +450,54 @@ impl ChannelStats {
         self.sq += v * v;
     }
 
+    /// Adds a block of values at once: the block's min, max, sum of squares, mean and
+    /// squared deviations about that mean (two passes over the block, each sum accumulated
+    /// in order), merged into the running values by Chan, Golub and LeVeque's pairwise
+    /// update ([`ChannelStats::merge_block`]). Deterministic (no fused operations, fixed
+    /// order), the same bits as [`RowStats`] on the same blocks, but rounded differently from
+    /// [`ChannelStats::push`], the per-value reference (Welford): the test
+    /// `block_statistics_match_the_per_value_reference` bounds the difference.
+    pub fn push_slice(&mut self, v: &[f64]) {
+        if v.is_empty() {
+            return;
+        }
+        let (mut lo, mut hi, mut sum, mut sq) = (f64::INFINITY, f64::NEG_INFINITY, 0.0, 0.0);
+        for &x in v {
+            lo = lo.min(x);
+            hi = hi.max(x);
+            sum += x;
+            sq += x * x;
+        }
+        let mean = sum / v.len() as f64;
+        let mut dev = 0.0;
+        for &x in v {
+            let d = x - mean;
+            dev += d * d;
+        }
+        self.merge_block(v.len(), lo, hi, sq, mean, dev);
+    }
+
+    /// Merges a block of `nb` values with its min `lo`, max `hi`, sum of squares `sq`, mean
+    /// `mean_b` and sum of squared deviations about it `m2_b`.
+    #[inline]
+    fn merge_block(&mut self, nb: usize, lo: f64, hi: f64, sq: f64, mean_b: f64, m2_b: f64) {
+        self.min = self.min.min(lo);
+        self.max = self.max.max(hi);
+        self.sq += sq;
+        let nbf = nb as f64;
+        if self.n == 0 {
+            self.mean = mean_b;
+            self.m2 = m2_b;
+        } else {
+            let na = self.n as f64;
+            let n = na + nbf;
+            let delta = mean_b - self.mean;
+            self.mean += delta * (nbf / n);
+            self.m2 += m2_b + delta * delta * (na * nbf / n);
+        }
+        self.n += nb as u64;
+    }
+
     /// Finalizes RMS and standard deviation (min = max = 0 for an empty channel).
     pub fn finish(&mut self) {
         if self.n > 0 {
@@ -464,6 +512,76 @@ impl ChannelStats {
     /// Number of values.
     pub fn count(&self) -> u64 {
         self.n
+    }
+}
+
+/// Block statistics of the columns `1..C` of row-major rows `[f64; C]` (column 0, the
+/// abscissa, is skipped): per block of rows, the same two passes and the same merge as
+/// [`ChannelStats::push_slice`] on each column (bit for bit), with the columns side by side
+/// so that the arithmetic runs across columns in vector registers. This is how the
+/// simulation accumulates the statistics of its records: per chunk, not per record.
+#[derive(Debug, Clone)]
+pub struct RowStats<const C: usize> {
+    stats: Vec<ChannelStats>,
+}
+
+impl<const C: usize> Default for RowStats<C> {
+    fn default() -> Self {
+        RowStats::new(C)
+    }
+}
+
+impl<const C: usize> RowStats<C> {
+    /// Statistics of the columns `1..columns` (at most `C`; the columns after them, e.g.
+    /// flags, are ignored).
+    pub fn new(columns: usize) -> Self {
+        RowStats {
+            stats: vec![ChannelStats::default(); columns.min(C).saturating_sub(1)],
+        }
+    }
+
+    /// Adds a block of rows.
+    pub fn push_rows(&mut self, rows: &[[f64; C]]) {
+        if rows.is_empty() {
+            return;
+        }
+        let mut lo = [f64::INFINITY; C];
+        let mut hi = [f64::NEG_INFINITY; C];
+        let mut sum = [0.0; C];
+        let mut sq = [0.0; C];
+        for r in rows {
+            for j in 0..C {
+                let x = r[j];
+                lo[j] = lo[j].min(x);
+                hi[j] = hi[j].max(x);
+                sum[j] += x;
+                sq[j] += x * x;
+            }
+        }
+        let nb = rows.len() as f64;
+        let mut mean = [0.0; C];
+        for (m, s) in mean.iter_mut().zip(&sum) {
+            *m = s / nb;
+        }
+        let mut dev = [0.0; C];
+        for r in rows {
+            for j in 0..C {
+                let d = r[j] - mean[j];
+                dev[j] += d * d;
+            }
+        }
+        for (j, s) in self.stats.iter_mut().enumerate() {
+            let k = j + 1;
+            s.merge_block(rows.len(), lo[k], hi[k], sq[k], mean[k], dev[k]);
+        }
+    }
+
+    /// The finished statistics of columns `1..C`.
+    pub fn finish(mut self) -> Vec<ChannelStats> {
+        for s in &mut self.stats {
+            s.finish();
+        }
+        self.stats
     }
 }
 
@@ -499,9 +617,7 @@ impl RecordSink for StatisticsSink {
     }
     fn chunk(&mut self, chunk: &Chunk<'_>) -> Result<()> {
         for (s, c) in self.stats.iter_mut().zip(chunk.columns().iter().skip(1)) {
-            for &v in c.iter() {
-                s.push(v);
-            }
+            s.push_slice(c);
         }
         Ok(())
     }
@@ -536,6 +652,13 @@ impl ColumnBuffer {
 
     pub fn len(&self) -> usize {
         self.cols.first().map_or(0, |c| c.len())
+    }
+
+    /// Appends row-major rows (column `j` of every row to column buffer `j`).
+    pub fn push_rows<const C: usize>(&mut self, rows: &[[f64; C]]) {
+        for (j, c) in self.cols.iter_mut().enumerate().take(C) {
+            c.extend(rows.iter().map(|r| r[j]));
+        }
     }
 
     #[inline]
@@ -587,6 +710,94 @@ mod tests {
             assert_eq!(f[2], if flags[i] == 1.0 { "1" } else { "0" });
         }
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// Neumaier's compensated sum (error about one rounding of the result, independent of n).
+    fn compensated(v: impl Iterator<Item = f64>) -> f64 {
+        let (mut s, mut c) = (0.0f64, 0.0f64);
+        for x in v {
+            let t = s + x;
+            c += if s.abs() >= x.abs() { (s - t) + x } else { (x - t) + s };
+            s = t;
+        }
+        s + c
+    }
+
+    /// The block update against the per-value Welford reference and against an accurate
+    /// two-pass value (compensated sums), on data with a large mean and a small spread (the
+    /// hard case for a variance: mean / std = 1.4e4), split into blocks of several sizes.
+    /// Min, max and count exact; mean and RMS within 1e-13 relative; the standard deviation
+    /// within 1e-10 relative of the accurate value for both methods (the bound of a
+    /// backward-stable update is about n eps mean/std = 1e5 x 1.1e-16 x 1.4e4 = 1.6e-7 in the
+    /// worst case; the errors measured are far below it, see `max_err` in the message).
+    #[test]
+    fn block_statistics_match_the_per_value_reference() {
+        let mut u = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = || {
+            u ^= u << 13;
+            u ^= u >> 7;
+            u ^= u << 17;
+            (u >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let v: Vec<f64> = (0..100_003)
+            .map(|i| 1.0e4 + (i as f64 * 0.01).sin() + 1e-3 * next())
+            .collect();
+        let n = v.len() as f64;
+        let mean = compensated(v.iter().copied()) / n;
+        let std = (compensated(v.iter().map(|x| (x - mean) * (x - mean))) / n).sqrt();
+        let rms = (compensated(v.iter().map(|x| x * x)) / n).sqrt();
+        let mut reference = ChannelStats::default();
+        for &x in &v {
+            reference.push(x);
+        }
+        reference.finish();
+        let rel = |a: f64, b: f64| ((a - b) / b).abs();
+        let check = |s: &ChannelStats, what: &str| {
+            assert!(rel(s.mean, mean) < 1e-13, "{what}: mean {:e}", rel(s.mean, mean));
+            assert!(rel(s.rms, rms) < 1e-13, "{what}: rms {:e}", rel(s.rms, rms));
+            assert!(rel(s.std, std) < 1e-10, "{what}: std {:e}", rel(s.std, std));
+        };
+        check(&reference, "per-value reference");
+        for block in [1usize, 3, 4, 7, 4096, 100_003] {
+            let mut s = ChannelStats::default();
+            for c in v.chunks(block) {
+                s.push_slice(c);
+            }
+            s.push_slice(&[]);
+            s.finish();
+            assert_eq!(s.count(), reference.count());
+            assert_eq!(s.min.to_bits(), reference.min.to_bits());
+            assert_eq!(s.max.to_bits(), reference.max.to_bits());
+            check(&s, &format!("blocks of {block}"));
+        }
+    }
+
+    /// The row-major block statistics equal the per-column ones bit for bit.
+    #[test]
+    fn row_statistics_equal_column_statistics_bitwise() {
+        let rows: Vec<[f64; 5]> = (0..10_001)
+            .map(|i| {
+                let x = i as f64;
+                [x, (0.1 * x).sin(), 1e3 + (0.37 * x).cos(), -x * x, (i % 7) as f64]
+            })
+            .collect();
+        let mut r = RowStats::<5>::default();
+        let mut c = vec![ChannelStats::default(); 4];
+        for block in rows.chunks(4096) {
+            r.push_rows(block);
+            for (j, s) in c.iter_mut().enumerate() {
+                let col: Vec<f64> = block.iter().map(|row| row[j + 1]).collect();
+                s.push_slice(&col);
+            }
+        }
+        let r = r.finish();
+        for (a, mut b) in r.iter().zip(c) {
+            b.finish();
+            for (x, y) in [(a.min, b.min), (a.max, b.max), (a.mean, b.mean), (a.rms, b.rms), (a.std, b.std)] {
+                assert_eq!(x.to_bits(), y.to_bits());
+            }
+            assert_eq!(a.count(), b.count());
+        }
     }
 
     #[test]

@@ -107,21 +107,26 @@ impl Record {
     ];
 
     /// The values in the order of [`Record::CSV_COLUMNS`] (SI units).
+    #[inline]
     pub fn csv_values(&self) -> [f64; N_CSV_COLUMNS] {
         let mut v = [0.0; N_CSV_COLUMNS];
-        let parts: [&[f64]; 7] = [
-            &[self.t],
-            &self.z,
-            &self.fs[..4],
-            &self.fh,
-            &self.fs[4..],
-            &self.fd,
-            &self.acc,
-        ];
-        for (slot, value) in v.iter_mut().zip(parts.iter().flat_map(|p| p.iter())) {
-            *slot = *value;
-        }
+        self.write_csv_values(&mut v);
         v
+    }
+
+    /// Writes the values of [`Record::csv_values`] into the first [`N_CSV_COLUMNS`] slots of
+    /// `v` (block copies, no iterator chain: this runs once per sample).
+    #[inline(always)]
+    fn write_csv_values(&self, v: &mut [f64]) {
+        if let Some(v) = v.get_mut(..N_CSV_COLUMNS) {
+            v[0] = self.t;
+            v[1..12].copy_from_slice(&self.z);
+            v[12..16].copy_from_slice(&self.fs[..4]);
+            v[16..18].copy_from_slice(&self.fh);
+            v[18..22].copy_from_slice(&self.fs[4..]);
+            v[22..28].copy_from_slice(&self.fd);
+            v[28..34].copy_from_slice(&self.acc);
+        }
     }
 
     /// Appends the values as one comma-separated line (shortest round-trip decimal form,
@@ -158,14 +163,12 @@ impl Record {
 
     /// The values of [`Record::csv_values`] followed by the contact flags of wheels 1..6
     /// (1.0 in contact, 0.0 airborne), the order of [`Record::CSV_COLUMNS_CONTACT`].
+    #[inline]
     pub fn csv_values_contact(&self) -> [f64; N_CSV_COLUMNS_CONTACT] {
         let mut v = [0.0; N_CSV_COLUMNS_CONTACT];
-        let base = self.csv_values();
-        for (slot, value) in v.iter_mut().zip(base.iter()) {
-            *slot = *value;
-        }
+        self.write_csv_values(&mut v);
         for (w, slot) in v.iter_mut().skip(N_CSV_COLUMNS).enumerate() {
-            *slot = if self.in_contact(w) { 1.0 } else { 0.0 };
+            *slot = if (self.contact >> w) & 1 == 1 { 1.0 } else { 0.0 };
         }
         v
     }
