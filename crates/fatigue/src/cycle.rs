@@ -102,12 +102,27 @@ impl Cycle {
 pub trait CycleSink {
     /// Receives one counted cycle.
     fn cycle(&mut self, c: &Cycle);
+
+    /// Receives several cycles, in counting order; the same as calling [`CycleSink::cycle`]
+    /// for each (the default). The three-point counter hands its cycles over in batches so
+    /// that a sink can work on several at once (e.g. [`crate::DamageAccumulator`]).
+    #[inline]
+    fn cycles(&mut self, batch: &[Cycle]) {
+        for c in batch {
+            self.cycle(c);
+        }
+    }
 }
 
 impl CycleSink for Vec<Cycle> {
     #[inline]
     fn cycle(&mut self, c: &Cycle) {
         self.push(*c);
+    }
+
+    #[inline]
+    fn cycles(&mut self, batch: &[Cycle]) {
+        self.extend_from_slice(batch);
     }
 }
 
@@ -116,6 +131,11 @@ impl<S: CycleSink + ?Sized> CycleSink for &mut S {
     fn cycle(&mut self, c: &Cycle) {
         (**self).cycle(c);
     }
+
+    #[inline]
+    fn cycles(&mut self, batch: &[Cycle]) {
+        (**self).cycles(batch);
+    }
 }
 
 impl<A: CycleSink, B: CycleSink> CycleSink for (A, B) {
@@ -123,6 +143,12 @@ impl<A: CycleSink, B: CycleSink> CycleSink for (A, B) {
     fn cycle(&mut self, c: &Cycle) {
         self.0.cycle(c);
         self.1.cycle(c);
+    }
+
+    #[inline]
+    fn cycles(&mut self, batch: &[Cycle]) {
+        self.0.cycles(batch);
+        self.1.cycles(batch);
     }
 }
 

@@ -104,10 +104,10 @@ impl DamageAccumulator {
     }
 }
 
-impl CycleSink for DamageAccumulator {
-    #[inline]
-    fn cycle(&mut self, c: &Cycle) {
-        let d = self.damage_of(c);
+impl DamageAccumulator {
+    /// Adds a cycle whose damage `d` is known.
+    #[inline(always)]
+    fn add(&mut self, c: &Cycle, d: f64) {
         if d == f64::INFINITY {
             self.report.beyond_static_strength += 1;
         }
@@ -117,6 +117,131 @@ impl CycleSink for DamageAccumulator {
             self.report.residue_damage += d;
             self.report.residue_cycles += c.count;
         }
+    }
+
+    /// The whole-number slopes of the curve for the batch path: `(k, k₂, NB)` with
+    /// `k₂ = 0` for Miner original (no damage below the knee) and `NB` the bit length of
+    /// the larger; `None` when a slope is not a whole number below `2^MAX_BITS`.
+    fn whole_slopes(&self) -> Option<(u64, u64, u32)> {
+        let limit = f64::from(1u32 << crate::powi::MAX_BITS);
+        let whole = |k: f64| (k >= 1.0 && k < limit && k == k.floor()).then_some(k as u64);
+        let k1 = whole(self.curve.slope)?;
+        let k2 = match self.curve.slope_below_knee() {
+            Some(k2) => whole(k2)?,
+            None => 0,
+        };
+        Some((k1, k2, u64::BITS - k1.max(k2).leading_zeros()))
+    }
+
+    /// [`CycleSink::cycles`] for at most [`BATCH`] cycles: the damage of every cycle
+    /// first, by the same operations as [`DamageAccumulator::damage_of`] but with the
+    /// branch-free power of [`crate::powi`] (a loop without branches over independent
+    /// cycles, which the compiler vectorises), then `damage_of` itself for the cycles where
+    /// that power is not certain or the stress is out of the ordinary, then the sums in
+    /// counting order. Bit for bit the cycle-by-cycle result.
+    #[inline(always)]
+    fn batch<const NB: u32, const FMA: bool>(&mut self, batch: &[Cycle], k1: u64, k2: u64) {
+        let c = &self.curve;
+        let (measure, knee, n_knee) = (c.measure, c.knee_stress, c.knee_cycles);
+        // No cut-off: s < 0 is never true for the s > 0 that take the fast path.
+        let cutoff = c.cutoff.unwrap_or(0.0);
+        let bound = crate::powi::bound(k1.max(k2) as u32);
+        let corr = self.correction;
+        let n = batch.len().min(BATCH);
+        // Structure of arrays: the equivalent stress (in the curve's measure) and the count.
+        let mut s = [1.0f64; BATCH];
+        let mut s_ar = [1.0f64; BATCH];
+        let mut count = [0.0f64; BATCH];
+        for (((c, s), a), n) in batch.iter().zip(&mut s).zip(&mut s_ar).zip(&mut count) {
+            *a = corr.equivalent_amplitude(c.amplitude(), c.mean);
+            *s = measure.from_amplitude(*a);
+            *n = c.count;
+        }
+        let mut d = [0.0f64; BATCH];
+        let mut slow = [0u64; BATCH];
+        for i in 0..BATCH {
+            let (s, a) = (s[i], s_ar[i]);
+            let above = s >= knee;
+            let k = if above { k1 } else { k2 };
+            let (p, certain) = crate::powi::powi_lanes::<NB, FMA>(knee / s, k, bound);
+            let v = count[i] / (n_knee * p);
+            // No damage: below the cut-off, or below the knee of Miner original
+            // (`damage_of` gives count / ∞ = +0).
+            let none = (s < cutoff) | (!above & (k2 == 0));
+            let ordinary = (s > 0.0) & (s < f64::INFINITY) & (a < f64::INFINITY);
+            d[i] = if none { 0.0 } else { v };
+            slow[i] = u64::from(!ordinary | (!none & !certain));
+        }
+        // The uncertain ones, gathered without a branch, then done one by one.
+        let mut todo = [0u8; BATCH];
+        let mut m = 0;
+        for (i, &slow) in slow.iter().enumerate().take(n) {
+            todo[m & (BATCH - 1)] = i as u8;
+            m += slow as usize;
+        }
+        for &i in todo.iter().take(m) {
+            let i = usize::from(i);
+            if let (Some(c), Some(d)) = (batch.get(i), d.get_mut(i)) {
+                *d = self.damage_of(c);
+            }
+        }
+        for (c, &d) in batch.iter().zip(&d) {
+            self.add(c, d);
+        }
+    }
+
+    /// [`DamageAccumulator::batch`] for the bit length `nb` of the slopes, batch by batch.
+    #[inline(always)]
+    fn batches_nb<const FMA: bool>(&mut self, all: &[Cycle], k1: u64, k2: u64, nb: u32) {
+        for b in all.chunks(BATCH) {
+            match nb {
+                1 => self.batch::<1, FMA>(b, k1, k2),
+                2 => self.batch::<2, FMA>(b, k1, k2),
+                3 => self.batch::<3, FMA>(b, k1, k2),
+                4 => self.batch::<4, FMA>(b, k1, k2),
+                _ => self.batch::<5, FMA>(b, k1, k2),
+            }
+        }
+    }
+
+    /// The batches with AVX2 and FMA (4 cycles per instruction).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    fn batches_avx2(&mut self, all: &[Cycle], k1: u64, k2: u64, nb: u32) {
+        self.batches_nb::<true>(all, k1, k2, nb);
+    }
+
+    /// The batches on any CPU.
+    fn batches(&mut self, all: &[Cycle], k1: u64, k2: u64, nb: u32) {
+        self.batches_nb::<false>(all, k1, k2, nb);
+    }
+}
+
+/// Cycles per batch of [`DamageAccumulator`]'s [`CycleSink::cycles`].
+const BATCH: usize = 32;
+
+impl CycleSink for DamageAccumulator {
+    #[inline]
+    fn cycle(&mut self, c: &Cycle) {
+        let d = self.damage_of(c);
+        self.add(c, d);
+    }
+
+    fn cycles(&mut self, all: &[Cycle]) {
+        let Some((k1, k2, nb)) = self.whole_slopes() else {
+            for c in all {
+                self.cycle(c);
+            }
+            return;
+        };
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+        {
+            // SAFETY: the CPU has AVX2 and FMA (checked just above).
+            unsafe { self.batches_avx2(all, k1, k2, nb) };
+            return;
+        }
+        self.batches(all, k1, k2, nb);
     }
 }
 

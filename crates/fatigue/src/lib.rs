@@ -98,6 +98,7 @@ mod error;
 pub mod matrix;
 pub mod meanstress;
 pub mod multiaxial;
+mod powi;
 pub mod rainflow;
 pub mod reference;
 pub mod residue;

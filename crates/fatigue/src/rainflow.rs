@@ -172,6 +172,9 @@ impl Top {
 /// Capacity of the buffer of closed cycles (a power of two).
 const CLOSED: usize = 256;
 
+/// Cycles handed to the sink at a time ([`CycleSink::cycles`]).
+const BATCH: usize = 32;
+
 /// A placeholder reversal (unused stack slots).
 const NOWHERE: Reversal = Reversal {
     index: 0,
@@ -193,8 +196,6 @@ struct Counter {
     /// Three-point method, rules other than HalfCycles: the starting points discarded by
     /// ASTM step 5, kept because they belong to the residue. `head ++ stack` is the residue.
     head: Vec<Reversal>,
-    /// Three-point method: closed cycles not yet handed to the sink (the first `CLOSED`).
-    closed: Box<[Closed; CLOSED]>,
     reversals: u64,
     tally: Tally,
 }
@@ -207,13 +208,6 @@ impl Counter {
             stack,
             depth: 0,
             head: Vec::new(),
-            closed: Box::new(
-                [Closed {
-                    a: NOWHERE,
-                    b: NOWHERE,
-                    half: false,
-                }; CLOSED],
-            ),
             reversals: 0,
             tally: Tally::default(),
         }
@@ -229,12 +223,17 @@ impl Counter {
 
     /// Counts a block of reversals.
     #[inline(always)]
-    fn on_block<S: CycleSink + ?Sized>(&mut self, revs: &[Reversal], sink: &mut S) {
+    fn on_block<S: CycleSink + ?Sized>(
+        &mut self,
+        revs: &[Reversal],
+        closed: &mut Closings,
+        sink: &mut S,
+    ) {
         self.reversals += revs.len() as u64;
         match self.method {
             Method::ThreePoint => {
                 let halves = self.rule == ResidueRule::HalfCycles;
-                self.three_point(revs, halves, sink);
+                self.three_point(revs, halves, closed, sink);
             }
             Method::FourPoint => {
                 let mut stack = std::mem::take(&mut self.stack);
@@ -270,6 +269,7 @@ impl Counter {
         &mut self,
         revs: &[Reversal],
         halves: bool,
+        closed: &mut Closings,
         sink: &mut S,
     ) {
         let need = self.depth + revs.len() + 1;
@@ -280,11 +280,10 @@ impl Counter {
             stack,
             depth,
             head,
-            closed,
             tally,
             ..
         } = self;
-        let closed: &mut [Closed; CLOSED] = closed;
+        let closed: &mut [Closed; CLOSED] = &mut closed.0;
         let st = &mut stack[..];
         let mut len = *depth;
         let mut k = 0usize;
@@ -369,12 +368,14 @@ fn flush<S: CycleSink + ?Sized>(
     sink: &mut S,
 ) {
     let mut half = 0;
-    for c in closed.get(..k).unwrap_or(&[]) {
-        half += u64::from(c.half);
-        let count = if c.half { 0.5 } else { 1.0 };
-        sink.cycle(&Cycle::between(
-            c.a.index, c.a.value, c.b.index, c.b.value, count, c.half,
-        ));
+    let mut batch = [Cycle::between(0, 0.0, 0, 0.0, 0.0, false); BATCH];
+    for group in closed.get(..k).unwrap_or(&[]).chunks(BATCH) {
+        for (out, c) in batch.iter_mut().zip(group) {
+            half += u64::from(c.half);
+            let count = if c.half { 0.5 } else { 1.0 };
+            *out = Cycle::between(c.a.index, c.a.value, c.b.index, c.b.value, count, c.half);
+        }
+        sink.cycles(batch.get(..group.len()).unwrap_or(&[]));
     }
     tally.full += k as u64 - half;
     tally.half += half;
@@ -430,18 +431,125 @@ fn general<S: CycleSink + ?Sized>(
 /// Feeds the reversals of the detector to the counter.
 struct Feed<'a, S: ?Sized> {
     counter: &'a mut Counter,
+    closed: &'a mut Closings,
     sink: &'a mut S,
 }
 
 impl<S: CycleSink + ?Sized> ReversalSink for Feed<'_, S> {
     #[inline(always)]
     fn reversal(&mut self, r: Reversal) {
-        self.counter.on_block(&[r], self.sink);
+        self.counter.on_block(&[r], self.closed, self.sink);
     }
 
     #[inline(always)]
     fn block(&mut self, rs: &[Reversal]) {
-        self.counter.on_block(rs, self.sink);
+        self.counter.on_block(rs, self.closed, self.sink);
+    }
+}
+
+/// The buffer of closed cycles of the three-point method: only live while a block of
+/// reversals is counted (emptied to the sink at the end of the block), so it can be shared by
+/// the counters of many signals counted one after the other.
+#[derive(Debug, Clone)]
+pub(crate) struct Closings(Box<[Closed; CLOSED]>);
+
+impl Closings {
+    fn new() -> Self {
+        Self(Box::new(
+            [Closed {
+                a: NOWHERE,
+                b: NOWHERE,
+                half: false,
+            }; CLOSED],
+        ))
+    }
+}
+
+/// The scratch space of a counter between two blocks of samples (about 26 kB: the reversals
+/// of a block and the closed cycles). It holds nothing from one call to the next, so the
+/// counters of many signals counted one after the other (the locations of
+/// [`crate::MultiDamage`]) share one, which stays in the cache.
+#[derive(Debug, Clone)]
+pub(crate) struct Workspace {
+    buf: Scratch,
+    closed: Closings,
+}
+
+impl Default for Workspace {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl Workspace {
+    pub(crate) fn new() -> Self {
+        Self {
+            buf: scratch(),
+            closed: Closings::new(),
+        }
+    }
+}
+
+/// The state of a streaming counter that lives from chunk to chunk (the detector and the
+/// residue; a few hundred bytes plus the stack), without its [`Workspace`].
+#[derive(Debug, Clone)]
+pub(crate) struct CounterState {
+    tracker: Tracker,
+    counter: Counter,
+}
+
+impl CounterState {
+    pub(crate) fn new(options: RainflowOptions) -> Result<Self, RainflowError> {
+        options.validate()?;
+        Ok(Self::build(
+            options.method,
+            options.residue,
+            options.hysteresis,
+        ))
+    }
+
+    fn build(method: Method, rule: ResidueRule, h: f64) -> Self {
+        Self {
+            tracker: Tracker::new(h),
+            counter: Counter::new(method, rule, Vec::new()),
+        }
+    }
+
+    /// Counts a chunk of **finite** samples (checked by the caller) with the scratch space
+    /// `work`.
+    #[inline]
+    pub(crate) fn push_finite<S: CycleSink + ?Sized>(
+        &mut self,
+        chunk: &[f64],
+        work: &mut Workspace,
+        sink: &mut S,
+    ) {
+        self.tracker.run(
+            chunk,
+            &mut work.buf,
+            &mut Feed {
+                counter: &mut self.counter,
+                closed: &mut work.closed,
+                sink,
+            },
+        );
+    }
+
+    /// Like [`Rainflow::push`], with the scratch space `work`.
+    pub(crate) fn push<S: CycleSink + ?Sized>(
+        &mut self,
+        chunk: &[f64],
+        work: &mut Workspace,
+        sink: &mut S,
+    ) -> Result<(), RainflowError> {
+        if let Some(i) = first_non_finite(chunk) {
+            return Err(RainflowError::NonFinite {
+                index: self.tracker.samples() + i,
+                value: chunk[i],
+            });
+        }
+        self.push_finite(chunk, work, sink);
+        Ok(())
     }
 }
 
@@ -461,9 +569,8 @@ impl<S: CycleSink + ?Sized> ReversalSink for Feed<'_, S> {
 /// ```
 #[derive(Debug, Clone)]
 pub struct Rainflow {
-    tracker: Tracker,
-    counter: Counter,
-    buf: Scratch,
+    state: CounterState,
+    work: Workspace,
 }
 
 impl Rainflow {
@@ -484,11 +591,12 @@ impl Rainflow {
     }
 
     fn build(method: Method, rule: ResidueRule, h: f64) -> Self {
-        Self {
-            tracker: Tracker::new(h),
-            buf: scratch(),
-            counter: Counter::new(method, rule, Vec::with_capacity(256)),
-        }
+        Self::from_state(CounterState::build(method, rule, h), Workspace::new())
+    }
+
+    /// A counter from its state and a scratch space.
+    pub(crate) fn from_state(state: CounterState, work: Workspace) -> Self {
+        Self { state, work }
     }
 
     /// Counts the next chunk of samples; cycles closed so far are sent to `sink`.
@@ -501,23 +609,7 @@ impl Rainflow {
         chunk: &[f64],
         sink: &mut S,
     ) -> Result<(), RainflowError> {
-        if let Some(i) = first_non_finite(chunk) {
-            return Err(RainflowError::NonFinite {
-                index: self.tracker.samples() + i,
-                value: chunk[i],
-            });
-        }
-        // Work on a local copy of the counting state: the optimiser can then keep the stack
-        // length and the counters in registers, as nothing else (the sink) can alias them.
-        self.tracker.run(
-            chunk,
-            &mut self.buf,
-            &mut Feed {
-                counter: &mut self.counter,
-                sink,
-            },
-        );
-        Ok(())
+        self.state.push(chunk, &mut self.work, sink)
     }
 
     /// The current residue: reversals not yet closed, oldest first (not including the
@@ -525,8 +617,9 @@ impl Rainflow {
     /// For the three-point method with [`ResidueRule::HalfCycles`], the part already
     /// counted as half cycles is not included.
     pub fn residue(&self) -> Vec<Reversal> {
-        let mut r = self.counter.head.clone();
-        r.extend_from_slice(self.counter.live());
+        let c = &self.state.counter;
+        let mut r = c.head.clone();
+        r.extend_from_slice(c.live());
         r
     }
 
@@ -543,9 +636,27 @@ impl Rainflow {
         mut self,
         sink: &mut S,
     ) -> (Summary, Vec<Reversal>) {
-        let counter = &mut self.counter;
-        self.tracker.finish(&mut Feed { counter, sink });
-        let counter = &mut self.counter;
+        self.end(sink)
+    }
+
+    /// Like [`Rainflow::finish`], and gives the scratch space back for another counter.
+    pub(crate) fn finish_keep<S: CycleSink + ?Sized>(
+        mut self,
+        sink: &mut S,
+    ) -> (Summary, Workspace) {
+        let (summary, _) = self.end(sink);
+        (summary, self.work)
+    }
+
+    /// Ends the signal (see [`Rainflow::finish_with_residue`]).
+    fn end<S: CycleSink + ?Sized>(&mut self, sink: &mut S) -> (Summary, Vec<Reversal>) {
+        let CounterState { tracker, counter } = &mut self.state;
+        tracker.finish(&mut Feed {
+            counter,
+            closed: &mut self.work.closed,
+            sink,
+        });
+        let counter = &mut self.state.counter;
         if counter.method == Method::ThreePoint {
             // From here on the stack is an ordinary vector (`depth` follows its length).
             counter.stack.truncate(counter.depth);
@@ -566,7 +677,7 @@ impl Rainflow {
             counter.stack = reduced;
         }
         let residue_points = self.residue();
-        let c = &mut self.counter;
+        let c = &mut self.state.counter;
         let residue_reversals = residue_points.len() as u64;
         let mut residue_full = 0;
         match c.rule {
@@ -588,7 +699,7 @@ impl Rainflow {
             ResidueRule::Discard => {}
         }
         let summary = Summary {
-            samples: self.tracker.samples() as u64,
+            samples: self.state.tracker.samples() as u64,
             reversals: c.reversals,
             full_cycles: c.tally.full,
             half_cycles: c.tally.half,

@@ -53,10 +53,11 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
+use crate::cycle::{Cycle, CycleSink};
 use crate::damage::{DamageAccumulator, DamageReport};
 use crate::error::RainflowError;
 use crate::multiaxial::{Combination, PlaneStress, StressState};
-use crate::rainflow::{Rainflow, RainflowOptions, count_into};
+use crate::rainflow::{CounterState, Rainflow, RainflowOptions, Workspace, count_into};
 
 /// Locations per block of the stress computation (rows whose sums share one read of the
 /// loads).
@@ -241,7 +242,8 @@ pub struct LocationDamage {
 /// One location's streaming state.
 #[derive(Debug, Clone)]
 struct Station {
-    rainflow: Rainflow,
+    /// The rainflow counter without its scratch space (shared, see [`Workspace`]).
+    rainflow: CounterState,
     damage: DamageAccumulator,
     min: f64,
     max: f64,
@@ -253,10 +255,43 @@ struct Block {
     /// Index of the first location.
     first: usize,
     stations: Vec<Station>,
+    /// The normal-stress coefficients of the block, channel by channel: `ct[j][r]` of the
+    /// block's row r (rows beyond the last location are zero).
+    ct: Vec<[f64; LOCATION_BLOCK]>,
     /// Stresses, `LOCATION_BLOCK × SAMPLE_BLOCK`, row by row.
     sigma: Vec<f64>,
     /// Shear stresses, same shape (empty without shear).
     tau: Vec<f64>,
+}
+
+/// The instruction set of the stress kernel, chosen once from what the CPU has. The
+/// arithmetic (multiplications and additions in channel order, no fused multiply-add) is
+/// the same in every variant, so the results are too.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Isa {
+    /// Any CPU (on x86-64: SSE2, 2 samples per instruction).
+    Base,
+    /// AVX2: 4 samples per instruction.
+    #[cfg(target_arch = "x86_64")]
+    Avx2,
+    /// AVX-512: 8 samples per instruction.
+    #[cfg(target_arch = "x86_64")]
+    Avx512,
+}
+
+impl Isa {
+    fn detect() -> Self {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx512f") {
+                return Isa::Avx512;
+            }
+            if std::arch::is_x86_feature_detected!("avx2") {
+                return Isa::Avx2;
+            }
+        }
+        Isa::Base
+    }
 }
 
 /// Streaming damage at many locations (see the [module docs](self)).
@@ -268,6 +303,9 @@ pub struct MultiDamage {
     shifted: Vec<f64>,
     samples: u64,
     parallel: bool,
+    /// One counter scratch space per task of a chunk (the blocks of a task share it).
+    works: Vec<Workspace>,
+    isa: Isa,
 }
 
 impl MultiDamage {
@@ -282,15 +320,20 @@ impl MultiDamage {
         if damage.len() != 1 {
             check_len("damage", m, damage.len())?;
         }
+        let ch = sup.channels;
         let mut blocks = Vec::with_capacity(m.div_ceil(LOCATION_BLOCK));
         for first in (0..m).step_by(LOCATION_BLOCK) {
             let rows = LOCATION_BLOCK.min(m - first);
             let mut stations = Vec::with_capacity(rows);
+            let mut ct = vec![[0.0; LOCATION_BLOCK]; ch];
             for k in first..first + rows {
                 let acc = damage.get(k).or(damage.first()).cloned();
                 let Some(acc) = acc else { continue };
+                for (j, c) in ct.iter_mut().enumerate() {
+                    c[k - first] = sup.normal[k * ch + j];
+                }
                 stations.push(Station {
-                    rainflow: Rainflow::with_options(options).map_err(|source| {
+                    rainflow: CounterState::new(options).map_err(|source| {
                         SuperposeError::Rainflow {
                             location: k,
                             source,
@@ -304,6 +347,7 @@ impl MultiDamage {
             blocks.push(Block {
                 first,
                 stations,
+                ct,
                 sigma: vec![0.0; LOCATION_BLOCK * SAMPLE_BLOCK],
                 tau: if sup.shear.is_some() {
                     vec![0.0; LOCATION_BLOCK * SAMPLE_BLOCK]
@@ -318,6 +362,8 @@ impl MultiDamage {
             shifted: Vec::new(),
             samples: 0,
             parallel: false,
+            works: vec![Workspace::new()],
+            isa: Isa::detect(),
         })
     }
 
@@ -357,28 +403,48 @@ impl MultiDamage {
         }
         let sup = &self.sup;
         let shifted = &self.shifted[..];
-        let run = |b: &mut Block| b.push(sup, shifted, n);
-        let results: Vec<Result<(), SuperposeError>> =
-            if self.parallel && n * sup.locations >= PARALLEL_MIN {
-                self.blocks.par_iter_mut().map(run).collect()
-            } else {
-                // On the calling thread: stop at the first error (rare), no collecting.
-                for b in &mut self.blocks {
-                    run(b)?;
-                }
-                Vec::new()
-            };
+        let isa = self.isa;
+        let nb = self.blocks.len();
+        let result = if self.parallel && n * sup.locations >= PARALLEL_MIN && nb > 1 {
+            // Contiguous runs of blocks, a few per thread (for balance when the machine is
+            // shared), each with its own counter scratch space; collected in order.
+            let tasks = (TASKS_PER_THREAD * rayon::current_num_threads()).clamp(1, nb);
+            let per = nb.div_ceil(tasks);
+            let tasks = nb.div_ceil(per);
+            if self.works.len() < tasks {
+                self.works.resize_with(tasks, Workspace::new);
+            }
+            let results: Vec<Result<(), SuperposeError>> = self
+                .blocks
+                .par_chunks_mut(per)
+                .zip(self.works.par_iter_mut())
+                .map(|(bs, work)| {
+                    bs.iter_mut()
+                        .try_for_each(|b| b.push(sup, shifted, n, isa, work))
+                })
+                .collect();
+            results.into_iter().collect()
+        } else {
+            // On the calling thread: stop at the first error (rare).
+            let work = &mut self.works[0];
+            self.blocks
+                .iter_mut()
+                .try_for_each(|b| b.push(sup, shifted, n, isa, work))
+        };
         self.samples += n as u64;
-        results.into_iter().collect()
+        result
     }
 
     /// Ends the signals: the residue of each location is counted by the residue rule; the
     /// per-location results, in location order.
     pub fn finish(self) -> Vec<LocationDamage> {
         let mut out = Vec::with_capacity(self.sup.locations);
+        let mut work = self.works.into_iter().next();
         for b in self.blocks {
             for mut st in b.stations {
-                st.rainflow.finish(&mut st.damage);
+                let rf = Rainflow::from_state(st.rainflow, work.take().unwrap_or_default());
+                let (_, w) = rf.finish_keep(&mut st.damage);
+                work = Some(w);
                 out.push(LocationDamage {
                     damage: st.damage.report(),
                     min: st.min,
@@ -390,6 +456,17 @@ impl MultiDamage {
     }
 }
 
+/// Tasks per rayon thread in a parallel chunk.
+const TASKS_PER_THREAD: usize = 4;
+
+/// Minimum, maximum and finiteness of a stress row.
+#[derive(Debug, Clone, Copy)]
+struct RowStats {
+    min: f64,
+    max: f64,
+    finite: bool,
+}
+
 impl Block {
     /// The chunk for this block's locations: stresses sample block by sample block, each
     /// handed to the locations' counters.
@@ -398,6 +475,8 @@ impl Block {
         sup: &Superposition,
         shifted: &[f64],
         n: usize,
+        isa: Isa,
+        work: &mut Workspace,
     ) -> Result<(), SuperposeError> {
         let ch = sup.channels;
         let rows = self.stations.len();
@@ -405,13 +484,15 @@ impl Block {
         let mut t0 = 0;
         while t0 < n {
             let m = SAMPLE_BLOCK.min(n - t0);
-            for r in 0..rows {
+            let stats = stress_rows(isa, &self.ct, shifted, n, t0, m, &mut self.sigma);
+            for (r, stat) in stats.iter().enumerate().take(rows) {
                 let k = self.first + r;
                 let row = r * SAMPLE_BLOCK..r * SAMPLE_BLOCK + m;
-                let coeff = &sup.normal[k * ch..(k + 1) * ch];
-                superpose_row(coeff, shifted, n, t0, &mut self.sigma[row.clone()]);
                 let comb = sup.combination_of(k);
-                if let (Some(shear), false) = (beam, comb == Combination::Normal) {
+                let st = &mut self.stations[r];
+                let sink = &mut st.damage;
+                let counted = if let (Some(shear), false) = (beam, comb == Combination::Normal) {
+                    // Beam recovery point: the shear row and the combination (scalar).
                     let d = &shear[k * ch..(k + 1) * ch];
                     superpose_row(d, shifted, n, t0, &mut self.tau[row.clone()]);
                     combine_beam_in_place(
@@ -419,18 +500,24 @@ impl Block {
                         &mut self.sigma[row.clone()],
                         &self.tau[row.clone()],
                     );
-                }
-                let s = &self.sigma[row];
-                let st = &mut self.stations[r];
-                let (lo, hi) = min_max(s, st.min, st.max);
-                st.min = lo;
-                st.max = hi;
-                st.rainflow
-                    .push(s, &mut st.damage)
-                    .map_err(|source| SuperposeError::Rainflow {
-                        location: k,
-                        source,
-                    })?;
+                    let s = &self.sigma[row];
+                    (st.min, st.max) = min_max(s, st.min, st.max);
+                    st.rainflow.push(s, work, sink)
+                } else if stat.finite {
+                    st.min = st.min.min(stat.min);
+                    st.max = st.max.max(stat.max);
+                    st.rainflow.push_finite(&self.sigma[row], work, sink);
+                    Ok(())
+                } else {
+                    // A stress overflowed: the counter names the sample.
+                    let s = &self.sigma[row];
+                    (st.min, st.max) = min_max(s, st.min, st.max);
+                    st.rainflow.push(s, work, sink)
+                };
+                counted.map_err(|source| SuperposeError::Rainflow {
+                    location: k,
+                    source,
+                })?;
             }
             t0 += m;
         }
@@ -438,9 +525,144 @@ impl Block {
     }
 }
 
+/// The stresses of the [`LOCATION_BLOCK`] rows of a block for samples `t0..t0 + m` of the
+/// chunk (`m ≤ SAMPLE_BLOCK`) into `out` (row r at `r · SAMPLE_BLOCK`), with each row's
+/// minimum, maximum and finiteness, with the instruction set `isa`.
+fn stress_rows(
+    isa: Isa,
+    ct: &[[f64; LOCATION_BLOCK]],
+    shifted: &[f64],
+    n: usize,
+    t0: usize,
+    m: usize,
+    out: &mut [f64],
+) -> [RowStats; LOCATION_BLOCK] {
+    match isa {
+        Isa::Base => stress_rows_lanes::<4>(ct, shifted, n, t0, m, out),
+        // SAFETY: `Isa::detect` chose the variant because the CPU has the feature.
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx2 => unsafe { stress_rows_avx2(ct, shifted, n, t0, m, out) },
+        // SAFETY: as above.
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx512 => unsafe { stress_rows_avx512(ct, shifted, n, t0, m, out) },
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn stress_rows_avx2(
+    ct: &[[f64; LOCATION_BLOCK]],
+    shifted: &[f64],
+    n: usize,
+    t0: usize,
+    m: usize,
+    out: &mut [f64],
+) -> [RowStats; LOCATION_BLOCK] {
+    stress_rows_lanes::<8>(ct, shifted, n, t0, m, out)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn stress_rows_avx512(
+    ct: &[[f64; LOCATION_BLOCK]],
+    shifted: &[f64],
+    n: usize,
+    t0: usize,
+    m: usize,
+    out: &mut [f64],
+) -> [RowStats; LOCATION_BLOCK] {
+    stress_rows_lanes::<16>(ct, shifted, n, t0, m, out)
+}
+
+/// [`stress_rows`] with `L` samples per row summed in registers at a time: for each group
+/// of `L` samples and each channel j, `acc[r] += ct[j][r] · x_j` (from 0.0, in channel order,
+/// a rounding after every operation: the reference's arithmetic), then the row statistics
+/// of the rows (in L1) in a second pass.
+#[inline(always)]
+fn stress_rows_lanes<const L: usize>(
+    ct: &[[f64; LOCATION_BLOCK]],
+    shifted: &[f64],
+    n: usize,
+    t0: usize,
+    m: usize,
+    out: &mut [f64],
+) -> [RowStats; LOCATION_BLOCK] {
+    let whole = m - m % L;
+    let mut i = 0;
+    while i < whole {
+        let mut acc = [[0.0f64; L]; LOCATION_BLOCK];
+        for (j, c) in ct.iter().enumerate() {
+            let base = j * n + t0 + i;
+            let Some(x) = shifted.get(base..base + L) else {
+                break;
+            };
+            let Ok(x) = <&[f64; L]>::try_from(x) else {
+                break;
+            };
+            for (a, &c) in acc.iter_mut().zip(c) {
+                for (a, &x) in a.iter_mut().zip(x) {
+                    *a += c * x;
+                }
+            }
+        }
+        for (r, a) in acc.iter().enumerate() {
+            if let Some(o) = out.get_mut(r * SAMPLE_BLOCK + i..r * SAMPLE_BLOCK + i + L) {
+                o.copy_from_slice(a);
+            }
+        }
+        i += L;
+    }
+    for i in whole..m {
+        for r in 0..LOCATION_BLOCK {
+            let mut s = 0.0;
+            for (j, c) in ct.iter().enumerate() {
+                s += c[r] * shifted[j * n + t0 + i];
+            }
+            out[r * SAMPLE_BLOCK + i] = s;
+        }
+    }
+    std::array::from_fn(|r| row_stats::<L>(&out[r * SAMPLE_BLOCK..r * SAMPLE_BLOCK + m]))
+}
+
+/// Minimum, maximum (exactly the `f64::min` / `f64::max` fold for finite stresses: a
+/// superposed stress is never −0, as a sum that starts from +0.0 cannot give −0 in
+/// round-to-nearest, so the order of the comparisons does not matter) and whether every
+/// value is finite (`x − x` is 0 for finite x and NaN otherwise).
+#[inline(always)]
+fn row_stats<const L: usize>(s: &[f64]) -> RowStats {
+    let mut lo = [f64::INFINITY; L];
+    let mut hi = [f64::NEG_INFINITY; L];
+    let mut z = [0.0f64; L];
+    let groups = s.chunks_exact(L);
+    let rest = groups.remainder();
+    for g in groups {
+        for (((lo, hi), z), &x) in lo.iter_mut().zip(&mut hi).zip(&mut z).zip(g) {
+            *lo = if x < *lo { x } else { *lo };
+            *hi = if x > *hi { x } else { *hi };
+            *z += x - x;
+        }
+    }
+    let (mut min, mut max, mut zero) = (f64::INFINITY, f64::NEG_INFINITY, 0.0);
+    for ((&l, &h), &z) in lo.iter().zip(&hi).zip(&z) {
+        min = if l < min { l } else { min };
+        max = if h > max { h } else { max };
+        zero += z;
+    }
+    for &x in rest {
+        min = if x < min { x } else { min };
+        max = if x > max { x } else { max };
+        zero += x - x;
+    }
+    RowStats {
+        min,
+        max,
+        finite: zero == 0.0,
+    }
+}
+
 /// `out[i] = Σ_j coeff[j] · shifted[j n + t0 + i]`, summed from 0.0 in channel order with
 /// separate roundings (the reference's arithmetic), [`LANES`] samples at a time in
-/// registers.
+/// registers (the shear stress of beam recovery points).
 #[inline]
 fn superpose_row(coeff: &[f64], shifted: &[f64], n: usize, t0: usize, out: &mut [f64]) {
     let m = out.len();
@@ -485,9 +707,19 @@ fn min_max(s: &[f64], mut lo: f64, mut hi: f64) -> (f64, f64) {
     (lo, hi)
 }
 
+/// A sink that passes cycles on one at a time ([`CycleSink::cycles`] not forwarded).
+struct OneByOne<'a, S>(&'a mut S);
+
+impl<S: CycleSink> CycleSink for OneByOne<'_, S> {
+    fn cycle(&mut self, c: &Cycle) {
+        self.0.cycle(c);
+    }
+}
+
 /// The slow, obviously right reference: for each location the whole stress signal, sample by
 /// sample (`s = 0.0; s += c_j (F_j + o_j)` in channel order, then the beam combination),
-/// counted whole with [`count_into`] into a clone of its damage accumulator. `loads[j]` is
+/// counted whole with [`count_into`] into a clone of its damage accumulator, cycle by cycle
+/// ([`CycleSink::cycle`], libm `pow` for every cycle). `loads[j]` is
 /// channel j's whole signal.
 // Index loops on purpose: the reference reads like the formula.
 #[allow(clippy::needless_range_loop)]
@@ -527,9 +759,13 @@ pub fn superpose_reference(
             }
             signal.push(s);
         }
-        count_into(&signal, options, &mut acc).map_err(|source| SuperposeError::Rainflow {
-            location: k,
-            source,
+        // Cycle by cycle into the accumulator (its per-cycle path with libm `pow`, not the
+        // batches the kernel uses).
+        count_into(&signal, options, &mut OneByOne(&mut acc)).map_err(|source| {
+            SuperposeError::Rainflow {
+                location: k,
+                source,
+            }
         })?;
         let (min, max) = min_max(&signal, f64::INFINITY, f64::NEG_INFINITY);
         out.push(LocationDamage {
