@@ -152,10 +152,19 @@ impl DamageAccumulator {
         let mut s = [1.0f64; BATCH];
         let mut s_ar = [1.0f64; BATCH];
         let mut count = [0.0f64; BATCH];
-        for (((c, s), a), n) in batch.iter().zip(&mut s).zip(&mut s_ar).zip(&mut count) {
-            *a = corr.equivalent_amplitude(c.amplitude(), c.mean);
-            *s = measure.from_amplitude(*a);
-            *n = c.count;
+        if corr == MeanStressCorrection::None {
+            // (the same operations as `equivalent_amplitude`, without its dispatch)
+            for (((c, s), a), n) in batch.iter().zip(&mut s).zip(&mut s_ar).zip(&mut count) {
+                *a = c.amplitude();
+                *s = measure.from_amplitude(*a);
+                *n = c.count;
+            }
+        } else {
+            for (((c, s), a), n) in batch.iter().zip(&mut s).zip(&mut s_ar).zip(&mut count) {
+                *a = corr.equivalent_amplitude(c.amplitude(), c.mean);
+                *s = measure.from_amplitude(*a);
+                *n = c.count;
+            }
         }
         let mut d = [0.0f64; BATCH];
         let mut slow = [0u64; BATCH];
@@ -185,9 +194,18 @@ impl DamageAccumulator {
                 *d = self.damage_of(c);
             }
         }
+        // The sums, in counting order, in registers.
+        let mut r = self.report;
         for (c, &d) in batch.iter().zip(&d) {
-            self.add(c, d);
+            r.beyond_static_strength += u64::from(d == f64::INFINITY);
+            r.damage += d;
+            r.cycles += c.count;
+            if c.residue {
+                r.residue_damage += d;
+                r.residue_cycles += c.count;
+            }
         }
+        self.report = r;
     }
 
     /// [`DamageAccumulator::batch`] for the bit length `nb` of the slopes, batch by batch.

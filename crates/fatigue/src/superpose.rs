@@ -283,6 +283,12 @@ impl Isa {
     fn detect() -> Self {
         #[cfg(target_arch = "x86_64")]
         {
+            if std::env::var("TMP_ISA").as_deref() == Ok("avx2") {
+                return Isa::Avx2;
+            }
+            if std::env::var("TMP_ISA").as_deref() == Ok("base") {
+                return Isa::Base;
+            }
             if std::arch::is_x86_feature_detected!("avx512f") {
                 return Isa::Avx512;
             }
