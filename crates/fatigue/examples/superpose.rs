@@ -42,6 +42,14 @@ fn write_f64(path: &std::path::Path, x: &[f64]) -> std::io::Result<()> {
     f.flush()
 }
 
+/// CPU time of the calling thread [s] (Linux: `/proc/thread-self/schedstat`, nanoseconds
+/// on the CPU), the figure that the load of a shared machine does not inflate.
+fn thread_cpu_s() -> Option<f64> {
+    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: f64 = text.split_whitespace().next()?.parse().ok()?;
+    Some(ns * 1e-9)
+}
+
 fn run(
     sup: &Superposition,
     acc: &DamageAccumulator,
@@ -86,12 +94,19 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     )?;
     let acc = DamageAccumulator::new(sn, MeanStressCorrection::None)?;
     let mut best = [f64::INFINITY; 2];
+    let mut best_cpu = f64::INFINITY;
     let mut out = Vec::new();
     for _ in 0..runs {
         for (p, b) in best.iter_mut().enumerate() {
             let t = Instant::now();
+            let c0 = thread_cpu_s();
             let r = run(&sup, &acc, &loads, p == 1);
             *b = b.min(t.elapsed().as_secs_f64());
+            if p == 0
+                && let (Some(c0), Some(c1)) = (c0, thread_cpu_s())
+            {
+                best_cpu = best_cpu.min(c1 - c0);
+            }
             if !out.is_empty() && r != out {
                 return Err("results depend on the thread count".into());
             }
@@ -105,12 +120,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "{{\"locations\": {m}, \"channels\": {ch}, \"samples\": {n}, \"runs\": {runs}, \
          \"threads\": {}, \"serial_s\": {:.6}, \"parallel_s\": {:.6}, \
          \"serial_loc_samples_per_s\": {:.4e}, \"parallel_loc_samples_per_s\": {:.4e}, \
+         \"serial_cpu_s\": {:.6}, \"serial_cpu_loc_samples_per_s\": {:.4e}, \
          \"cycles_per_loc_sample\": {:.4}, \"damage_sum\": {:e}}}",
         rayon::current_num_threads(),
         best[0],
         best[1],
         ls / best[0],
         ls / best[1],
+        best_cpu,
+        ls / best_cpu,
         cycles / ls,
         damage
     );

@@ -283,12 +283,6 @@ impl Isa {
     fn detect() -> Self {
         #[cfg(target_arch = "x86_64")]
         {
-            if std::env::var("TMP_ISA").as_deref() == Ok("avx2") {
-                return Isa::Avx2;
-            }
-            if std::env::var("TMP_ISA").as_deref() == Ok("base") {
-                return Isa::Base;
-            }
             if std::arch::is_x86_feature_detected!("avx512f") {
                 return Isa::Avx512;
             }
@@ -377,6 +371,25 @@ impl MultiDamage {
     /// thread (`false`, the default). The results do not depend on it.
     pub fn set_parallel(&mut self, parallel: bool) {
         self.parallel = parallel;
+    }
+
+    /// Test hook: runs the stress rows with the vector width `lanes` (2: baseline, 4: AVX2,
+    /// 8: AVX-512) instead of the widest the CPU has; `false` (and no change) when the CPU
+    /// lacks it. The results are bit-identical on every width.
+    #[doc(hidden)]
+    pub fn force_lanes(&mut self, lanes: usize) -> bool {
+        let isa = match lanes {
+            2 => Some(Isa::Base),
+            #[cfg(target_arch = "x86_64")]
+            4 if std::arch::is_x86_feature_detected!("avx2") => Some(Isa::Avx2),
+            #[cfg(target_arch = "x86_64")]
+            8 if std::arch::is_x86_feature_detected!("avx512f") => Some(Isa::Avx512),
+            _ => None,
+        };
+        if let Some(isa) = isa {
+            self.isa = isa;
+        }
+        isa.is_some()
     }
 
     /// The superposition.
@@ -906,6 +919,33 @@ mod tests {
             let par = run_chunked(&sup, &acc, o, &loads, &[4096], true);
             assert_eq!(bits(&par), bits(&want));
         }
+    }
+
+    /// Every instruction set available on this CPU gives the reference's bits.
+    #[test]
+    fn val_every_vector_width_equals_slow_reference_bitwise() {
+        let (m, ch, n) = (9, 5, 3001);
+        let loads = walks(ch, n, 1e4, 11);
+        let sup = Superposition::new(ch, random(m * ch, 2e3, 12), random(ch, 5e4, 13)).unwrap();
+        let acc = accumulators(m);
+        let o = opts(0.0, ResidueRule::HalfCycles);
+        let cols: Vec<&[f64]> = loads.iter().map(|l| &l[..]).collect();
+        let want = superpose_reference(&sup, &acc, o, &cols).unwrap();
+        let mut widths = 0;
+        for lanes in [2, 4, 8] {
+            let mut md = MultiDamage::new(sup.clone(), acc.clone(), o).unwrap();
+            if !md.force_lanes(lanes) {
+                continue;
+            }
+            widths += 1;
+            for c in (0..n).step_by(1000) {
+                let e = (c + 1000).min(n);
+                let part: Vec<&[f64]> = loads.iter().map(|l| &l[c..e]).collect();
+                md.push_chunk(&part).unwrap();
+            }
+            assert_eq!(bits(&md.finish()), bits(&want), "{lanes} lanes");
+        }
+        assert!(widths >= 1);
     }
 
     #[test]
