@@ -103,8 +103,8 @@ pub use scenario::{
 pub use sha256::sha256_hex;
 pub use sim_stage::{LiftOff, NamedStatics, NamedStats, SimReport, WheelContact};
 pub use sink::{
-    ChannelStats, Chunk, Column, CsvSink, NumberFormat, RecordSink, RowStats, Schema, SelectColumns,
-    StatisticsSink,
+    ChannelStats, Chunk, Column, CsvSink, NumberFormat, RecordSink, RowStats, Schema,
+    SelectColumns, StatisticsSink,
 };
 pub use study_stage::{HEIGHTS, RATIOS, StudyCase, StudyTable};
 pub use table_sink::{TableFileSink, io_error, read_table_file};

@@ -252,54 +252,78 @@ pub(crate) fn simulate_pass(
     let mut lift = LiftOffDetector::new(statics);
     let mut buf = ColumnBuffer::new(LOAD_COLUMNS.len(), CHUNK);
     let mut wbuf = ColumnBuffer::new(13, CHUNK);
-    let mut wheels = WheelChunk::default();
     let mut samples = 0usize;
     let mut last_t = 0.0;
     progress.begin("simulate", total as u64);
     let mut first = true;
-    loop {
-        let n = source
-            .fill(&mut wheels, CHUNK)
-            .map_err(|e| scn.road_error(e))?;
-        if n == 0 {
-            break;
-        }
-        if first {
-            if let (Some(q0), Some(dq0)) = (wheels.q.first(), wheels.dq.first()) {
-                sim.start(*q0, *dq0);
+    // The wheel inputs of the next chunks are produced on a thread of their own while the
+    // truck is simulated over the current one. The stream is sequential and deterministic,
+    // so the chunks, and every result, are the same as when they are produced in line; at
+    // most two chunks wait, and their buffers are recycled.
+    type Filled = std::result::Result<WheelChunk, road::RoadError>;
+    let (full_tx, full_rx) = std::sync::mpsc::sync_channel::<Filled>(2);
+    let (empty_tx, empty_rx) = std::sync::mpsc::channel::<WheelChunk>();
+    std::thread::scope(|scope| -> Result<()> {
+        // Owned here, so that an early return drops it and ends the producer.
+        let full_rx = full_rx;
+        scope.spawn(move || {
+            loop {
+                let mut chunk = empty_rx.try_recv().unwrap_or_default();
+                let msg = match source.fill(&mut chunk, CHUNK) {
+                    Ok(0) => return,
+                    Ok(_) => Ok(chunk),
+                    Err(e) => Err(e),
+                };
+                let failed = msg.is_err();
+                if full_tx.send(msg).is_err() || failed {
+                    return;
+                }
             }
-            first = false;
-        }
-        if let Some(w) = wheel_sink.as_deref_mut() {
-            wheel_columns(&wheels, &mut wbuf);
-            wbuf.start = samples as u64;
-            w.chunk(&wbuf.chunk())?;
-        }
-        // The chord slopes (tan of the grounding angles) are passed as such: no `tan` of an
-        // `atan` per step, and the horizontal loads do not depend on the platform's libm.
-        // The records go into a row buffer (one block copy per record); the statistics are
-        // accumulated per chunk across the columns (RowStats), not per record, and the
-        // columns for the sinks are transposed from the rows only when a sink listens.
-        rows.clear();
-        sim.run(&wheels.q, &wheels.dq, &wheels.slope, &mut |rec: &Record| {
-            rows.push(rec.csv_values_contact());
-            lift.push(rec);
-            last_t = rec.t;
-        })
-        .map_err(sim_err)?;
-        stats.push_rows(&rows);
-        if !sinks.is_empty() {
-            buf.clear();
-            buf.start = samples as u64;
-            buf.push_rows(&rows);
-            let chunk = buf.chunk();
-            for s in sinks.iter_mut() {
-                s.chunk(&chunk)?;
+        });
+        while let Ok(msg) = full_rx.recv() {
+            let wheels = msg.map_err(|e| scn.road_error(e))?;
+            let n = wheels.len();
+            if first {
+                if let (Some(q0), Some(dq0)) = (wheels.q.first(), wheels.dq.first()) {
+                    sim.start(*q0, *dq0);
+                }
+                first = false;
             }
+            if let Some(w) = wheel_sink.as_deref_mut() {
+                wheel_columns(&wheels, &mut wbuf);
+                wbuf.start = samples as u64;
+                w.chunk(&wbuf.chunk())?;
+            }
+            // The chord slopes (tan of the grounding angles) are passed as such: no `tan` of
+            // an `atan` per step, and the horizontal loads do not depend on the platform's
+            // libm. The records go into a row buffer (one block copy per record); the
+            // statistics are accumulated per chunk across the columns (RowStats), not per
+            // record, and the columns for the sinks are transposed from the rows only when a
+            // sink listens.
+            rows.clear();
+            sim.run(&wheels.q, &wheels.dq, &wheels.slope, &mut |rec: &Record| {
+                rows.push(rec.csv_values_contact());
+                lift.push(rec);
+                last_t = rec.t;
+            })
+            .map_err(sim_err)?;
+            stats.push_rows(&rows);
+            if !sinks.is_empty() {
+                buf.clear();
+                buf.start = samples as u64;
+                buf.push_rows(&rows);
+                let chunk = buf.chunk();
+                for s in sinks.iter_mut() {
+                    s.chunk(&chunk)?;
+                }
+            }
+            samples += n;
+            progress.inc(n as u64);
+            // the buffer back to the producer (gone at the end of the stream)
+            let _ = empty_tx.send(wheels);
         }
-        samples += n;
-        progress.inc(n as u64);
-    }
+        Ok(())
+    })?;
     progress.end();
     for s in sinks.iter_mut() {
         s.finish()?;

@@ -463,8 +463,7 @@ impl ChannelStats {
         }
         let (mut lo, mut hi, mut sum, mut sq) = (f64::INFINITY, f64::NEG_INFINITY, 0.0, 0.0);
         for &x in v {
-            lo = lo.min(x);
-            hi = hi.max(x);
+            (lo, hi) = (lower(lo, x), higher(hi, x));
             sum += x;
             sq += x * x;
         }
@@ -515,6 +514,20 @@ impl ChannelStats {
     }
 }
 
+/// `min(lo, x)` as one comparison (a vector instruction in a loop): the same value as
+/// `lo.min(x)` whenever `lo` is not NaN (a NaN `x` is skipped by both); the running minima
+/// start at +inf and so are never NaN.
+#[inline(always)]
+fn lower(lo: f64, x: f64) -> f64 {
+    if x < lo { x } else { lo }
+}
+
+/// `max(hi, x)`, as [`lower`].
+#[inline(always)]
+fn higher(hi: f64, x: f64) -> f64 {
+    if x > hi { x } else { hi }
+}
+
 /// Block statistics of the columns `1..C` of row-major rows `[f64; C]` (column 0, the
 /// abscissa, is skipped): per block of rows, the same two passes and the same merge as
 /// [`ChannelStats::push_slice`] on each column (bit for bit), with the columns side by side
@@ -540,8 +553,39 @@ impl<const C: usize> RowStats<C> {
         }
     }
 
-    /// Adds a block of rows.
+    /// Adds a block of rows (with the widest vector instructions of the CPU: the same
+    /// additions, multiplications and comparisons in the same order on every instruction
+    /// set, so the same bits).
     pub fn push_rows(&mut self, rows: &[[f64; C]]) {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx512f") {
+                // SAFETY: the CPU has AVX-512F (checked just above).
+                return unsafe { self.push_rows_avx512(rows) };
+            }
+            if std::arch::is_x86_feature_detected!("avx2") {
+                // SAFETY: the CPU has AVX2 (checked just above).
+                return unsafe { self.push_rows_avx2(rows) };
+            }
+        }
+        self.push_rows_with(rows);
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f")]
+    fn push_rows_avx512(&mut self, rows: &[[f64; C]]) {
+        self.push_rows_with(rows);
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn push_rows_avx2(&mut self, rows: &[[f64; C]]) {
+        self.push_rows_with(rows);
+    }
+
+    /// [`RowStats::push_rows`], inlined into each instruction-set variant.
+    #[inline(always)]
+    fn push_rows_with(&mut self, rows: &[[f64; C]]) {
         if rows.is_empty() {
             return;
         }
@@ -552,8 +596,8 @@ impl<const C: usize> RowStats<C> {
         for r in rows {
             for j in 0..C {
                 let x = r[j];
-                lo[j] = lo[j].min(x);
-                hi[j] = hi[j].max(x);
+                lo[j] = lower(lo[j], x);
+                hi[j] = higher(hi[j], x);
                 sum[j] += x;
                 sq[j] += x * x;
             }
@@ -717,7 +761,11 @@ mod tests {
         let (mut s, mut c) = (0.0f64, 0.0f64);
         for x in v {
             let t = s + x;
-            c += if s.abs() >= x.abs() { (s - t) + x } else { (x - t) + s };
+            c += if s.abs() >= x.abs() {
+                (s - t) + x
+            } else {
+                (x - t) + s
+            };
             s = t;
         }
         s + c
@@ -753,7 +801,11 @@ mod tests {
         reference.finish();
         let rel = |a: f64, b: f64| ((a - b) / b).abs();
         let check = |s: &ChannelStats, what: &str| {
-            assert!(rel(s.mean, mean) < 1e-13, "{what}: mean {:e}", rel(s.mean, mean));
+            assert!(
+                rel(s.mean, mean) < 1e-13,
+                "{what}: mean {:e}",
+                rel(s.mean, mean)
+            );
             assert!(rel(s.rms, rms) < 1e-13, "{what}: rms {:e}", rel(s.rms, rms));
             assert!(rel(s.std, std) < 1e-10, "{what}: std {:e}", rel(s.std, std));
         };
@@ -778,22 +830,49 @@ mod tests {
         let rows: Vec<[f64; 5]> = (0..10_001)
             .map(|i| {
                 let x = i as f64;
-                [x, (0.1 * x).sin(), 1e3 + (0.37 * x).cos(), -x * x, (i % 7) as f64]
+                [
+                    x,
+                    (0.1 * x).sin(),
+                    1e3 + (0.37 * x).cos(),
+                    -x * x,
+                    (i % 7) as f64,
+                ]
             })
             .collect();
         let mut r = RowStats::<5>::default();
+        // the baseline instruction set, against the widest of this CPU in `r`
+        let mut base = RowStats::<5>::default();
         let mut c = vec![ChannelStats::default(); 4];
         for block in rows.chunks(4096) {
             r.push_rows(block);
+            base.push_rows_with(block);
             for (j, s) in c.iter_mut().enumerate() {
                 let col: Vec<f64> = block.iter().map(|row| row[j + 1]).collect();
                 s.push_slice(&col);
             }
         }
         let r = r.finish();
+        let base = base.finish();
+        for (a, b) in r.iter().zip(&base) {
+            for (x, y) in [
+                (a.min, b.min),
+                (a.max, b.max),
+                (a.mean, b.mean),
+                (a.rms, b.rms),
+                (a.std, b.std),
+            ] {
+                assert_eq!(x.to_bits(), y.to_bits());
+            }
+        }
         for (a, mut b) in r.iter().zip(c) {
             b.finish();
-            for (x, y) in [(a.min, b.min), (a.max, b.max), (a.mean, b.mean), (a.rms, b.rms), (a.std, b.std)] {
+            for (x, y) in [
+                (a.min, b.min),
+                (a.max, b.max),
+                (a.mean, b.mean),
+                (a.rms, b.rms),
+                (a.std, b.std),
+            ] {
                 assert_eq!(x.to_bits(), y.to_bits());
             }
             assert_eq!(a.count(), b.count());

@@ -2,9 +2,8 @@
 //! the exact step ([`Stepper`], shared by the linear and the switched simulator) and for the
 //! output maps ([`OutputMaps`]). Fixed sizes, no allocation.
 //!
-//! Every sum is written out in a fixed order (four interleaved partial sums over the
-//! columns, each accumulated in column order, combined as `(a0 + a1) + (a2 + a3)`) with
-//! fused multiply-adds, which IEEE 754 rounds
+//! Every sum is written out in a fixed order (two interleaved partial sums over the columns,
+//! each accumulated in column order) with fused multiply-adds, which IEEE 754 rounds
 //! correctly (once) wherever they run: in hardware in the AVX2+FMA / AVX-512 builds of the
 //! loop, through libm's `fma` in the portable build. The result therefore does not depend on
 //! the instruction set: all builds give bit-identical results.
@@ -48,15 +47,11 @@ impl<const R: usize, const C: usize> ColMatrix<R, C> {
         Self::from_fn(m.nrows(), |i, j| m.get((i, j)).copied().unwrap_or(0.0))
     }
 
-
-    /// `M v` as a fixed tree of four partial sums: accumulator `k` sums the columns
-    /// `j = k mod 4` in column order with fused multiply-adds (`f64::mul_add`, one rounding
-    /// each), and the result is `(a0 + a1) + (a2 + a3)`. The order is fixed, so every
-    /// instruction set gives the same bits; four independent chains instead of one or two
-    /// keep the products that sit on the step's recursion short (latency, not throughput,
-    /// bounds the step).
+    /// `M v` with four interleaved partial sums (columns `j mod 4`), for products that
+    /// sit on a dependency chain (the Taylor recurrence); not bit-compatible with
+    /// [`ColMatrix::apply`].
     #[inline(always)]
-    pub(crate) fn apply(&self, v: &[f64; C]) -> [f64; R] {
+    pub(crate) fn apply4(&self, v: &[f64; C]) -> [f64; R] {
         let mut a0 = [0.0; R];
         let mut a1 = [0.0; R];
         let mut a2 = [0.0; R];
@@ -94,6 +89,33 @@ impl<const R: usize, const C: usize> ColMatrix<R, C> {
             *e0 = (*e0 + e1) + (e2 + e3);
         }
         a0
+    }
+
+    /// `M v` as `(sum over even columns) + (sum over odd columns)`, each partial sum
+    /// accumulated in column order with fused multiply-adds (`f64::mul_add`, one rounding).
+    #[inline(always)]
+    pub(crate) fn apply(&self, v: &[f64; C]) -> [f64; R] {
+        let mut even = [0.0; R];
+        let mut odd = [0.0; R];
+        let mut cols = self.cols.chunks_exact(2);
+        let mut vals = v.chunks_exact(2);
+        for (c, x) in cols.by_ref().zip(vals.by_ref()) {
+            if let ([c0, c1], [x0, x1]) = (c, x) {
+                for ((e, o), (a, b)) in even.iter_mut().zip(odd.iter_mut()).zip(c0.iter().zip(c1)) {
+                    *e = a.mul_add(*x0, *e);
+                    *o = b.mul_add(*x1, *o);
+                }
+            }
+        }
+        if let (Some(c), Some(x)) = (cols.remainder().first(), vals.remainder().first()) {
+            for (e, a) in even.iter_mut().zip(c) {
+                *e = a.mul_add(*x, *e);
+            }
+        }
+        for (e, o) in even.iter_mut().zip(&odd) {
+            *e += o;
+        }
+        even
     }
 }
 

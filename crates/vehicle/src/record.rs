@@ -168,7 +168,11 @@ impl Record {
         let mut v = [0.0; N_CSV_COLUMNS_CONTACT];
         self.write_csv_values(&mut v);
         for (w, slot) in v.iter_mut().skip(N_CSV_COLUMNS).enumerate() {
-            *slot = if (self.contact >> w) & 1 == 1 { 1.0 } else { 0.0 };
+            *slot = if (self.contact >> w) & 1 == 1 {
+                1.0
+            } else {
+                0.0
+            };
         }
         v
     }

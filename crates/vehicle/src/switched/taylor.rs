@@ -146,8 +146,8 @@ impl<const N: usize, const W: usize, const RB: usize> Recurrence<N, W, RB> {
             };
             let dz = sub::<N>(dn, 0).unwrap_or(&zero);
             let dv = sub::<N>(dn, N).unwrap_or(&zero);
-            let pz = self.alz.apply(dz);
-            let pv = self.alv.apply(dv);
+            let pz = self.alz.apply4(dz);
+            let pv = self.alv.apply4(dv);
             let (nz, nv) = next.split_at_mut(N);
             for (slot, v) in nz.iter_mut().zip(dv) {
                 *slot = h * v;
