@@ -28,6 +28,9 @@ struct Cli {
     /// Lift the work budgets ([run] max_samples, 16 GiB of output, 2 GiB of memory, 64 MiB location tables): run work that would otherwise be refused up front.
     #[arg(long, global = true)]
     allow_large: bool,
+    /// Override a scenario key: --set road.bosses.height=0.12 (repeatable; the value is TOML: 0.12, true, "B", or a bare word as a string; unknown keys and wrong types are errors).
+    #[arg(long = "set", global = true, value_name = "KEY=VALUE")]
+    sets: Vec<String>,
 }
 
 #[derive(Subcommand)]
@@ -115,11 +118,23 @@ enum Command {
         #[arg(long, default_value = "haulsim-out")]
         out: PathBuf,
     },
-    /// The paper's study (Fig. 9): weakest life against boss height (0.04-0.15 m) and boss-length ratio (6-24 %).
+    /// The study of [study] (default: the paper's Fig. 9, 4 heights x 4 ratios + the random road alone, 10 seeds): study.csv, study_summary.csv, study.png, report.html.
     Study {
-        /// Scenario file (TOML): road, truck, fatigue settings; bosses are varied.
+        /// Scenario file (TOML) with its [study] grid; the embedded default when absent.
         #[arg(long)]
         config: Option<PathBuf>,
+        /// Output directory (replaced as a whole when the command succeeds).
+        #[arg(long, default_value = "haulsim-out")]
+        out: PathBuf,
+        /// Run only slice i of n of the case x seed jobs (e.g. 3/8) and write its rows for `haulsim merge`.
+        #[arg(long, value_name = "I/N")]
+        shard: Option<String>,
+    },
+    /// Join the directories of `study --shard i/n` (all n slices of one scenario) into the files of the unsharded study.
+    Merge {
+        /// Shard directories.
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
         /// Output directory (replaced as a whole when the command succeeds).
         #[arg(long, default_value = "haulsim-out")]
         out: PathBuf,
@@ -184,10 +199,23 @@ impl Progress for Bars {
     }
 }
 
-fn load_scenario(config: Option<&Path>) -> Result<Scenario, Error> {
+fn load_scenario(config: Option<&Path>, sets: &[String]) -> Result<Scenario, Error> {
+    let sets = sets
+        .iter()
+        .map(|s| haulsim::parse_set(s))
+        .collect::<Result<Vec<_>, _>>()?;
     match config {
-        Some(p) => Scenario::from_file(p),
-        None => Ok(Scenario::embedded_default()),
+        Some(p) if sets.is_empty() => Scenario::from_file(p),
+        Some(p) => {
+            // Read like from_file (bounded, UTF-8), then override.
+            let s = Scenario::from_file(p)?;
+            Scenario::from_toml_with(s.text(), s.origin(), &sets)
+        }
+        None => Scenario::from_toml_with(
+            haulsim::scenario::DEFAULT_SCENARIO_TOML,
+            haulsim::scenario::EMBEDDED_ORIGIN,
+            &sets,
+        ),
     }
 }
 
@@ -231,12 +259,13 @@ fn pipeline(scn: Scenario, allow_large: bool) -> Result<Pipeline, Error> {
 fn run(cli: Cli) -> Result<(), Error> {
     let bars = Bars::new();
     let allow_large = cli.allow_large;
+    let sets = cli.sets.clone();
     match cli.command {
         Command::Config => {
             say(haulsim::scenario::DEFAULT_SCENARIO_TOML);
         }
         Command::Road { config, out } => {
-            let scn = load_scenario(config.as_deref())?;
+            let scn = load_scenario(config.as_deref(), &sets)?;
             let p = pipeline(scn, allow_large)?;
             let scn = p.scenario();
             let out = OutputDir::create(&out, "road")?;
@@ -261,7 +290,7 @@ fn run(cli: Cli) -> Result<(), Error> {
             print_files(&files);
         }
         Command::Modes { config, json } => {
-            let scn = load_scenario(config.as_deref())?;
+            let scn = load_scenario(config.as_deref(), &sets)?;
             let report = pipeline(scn, allow_large)?.modes()?;
             if json {
                 say(&format!("{}\n", report.to_json()));
@@ -275,7 +304,7 @@ fn run(cli: Cli) -> Result<(), Error> {
             out,
             stats_only,
         } => {
-            let scn = load_scenario(config.as_deref())?;
+            let scn = load_scenario(config.as_deref(), &sets)?;
             let p = pipeline(scn, allow_large)?;
             let scn = p.scenario();
             let table = wheel_inputs.as_deref().map(WheelTable::read).transpose()?;
@@ -315,7 +344,7 @@ fn run(cli: Cli) -> Result<(), Error> {
             print_files(&files);
         }
         Command::Psd { config, out } => {
-            let scn = load_scenario(config.as_deref())?;
+            let scn = load_scenario(config.as_deref(), &sets)?;
             let p = pipeline(scn, allow_large)?;
             let scn = p.scenario();
             let out = OutputDir::create(&out, "psd")?;
@@ -383,7 +412,7 @@ fn run(cli: Cli) -> Result<(), Error> {
             config,
             out,
         } => {
-            let scn = load_scenario(config.as_deref())?;
+            let scn = load_scenario(config.as_deref(), &sets)?;
             let p = pipeline(scn, allow_large)?;
             let scn = p.scenario();
             let table = match &locations {
@@ -407,27 +436,59 @@ fn run(cli: Cli) -> Result<(), Error> {
             say(&format!("{r}\n"));
             print_files(&files);
         }
-        Command::Study { config, out } => {
-            let scn = load_scenario(config.as_deref())?;
-            let p = pipeline(scn, allow_large)?;
-            let scn = p.scenario();
+        Command::Study { config, out, shard } => {
+            let shard = shard
+                .as_deref()
+                .map(str::parse::<haulsim::Shard>)
+                .transpose()?;
+            let scn = load_scenario(config.as_deref(), &sets)?;
+            let plan = haulsim::StudyPlan::new(&scn)?;
+            let range = shard.map_or(0..plan.jobs(), |s| s.range(plan.jobs()));
+            let rows = haulsim::run_jobs(&plan, range.clone(), allow_large, &bars)?;
+            match shard {
+                Some(sh) => {
+                    let out = OutputDir::create(&out, "study-shard")?;
+                    haulsim::write_shard(&out, &plan, sh, range, &rows)?;
+                    let files = out.commit()?;
+                    say(&format!(
+                        "shard {}/{}: {} of {} jobs ({} cases x {} seeds); join all shards with `haulsim merge`\n",
+                        sh.index,
+                        sh.count,
+                        rows.len(),
+                        plan.jobs(),
+                        plan.cases.len(),
+                        plan.seeds
+                    ));
+                    print_files(&files);
+                }
+                None => {
+                    let out = OutputDir::create(&out, "study")?;
+                    let r = haulsim::write_study(
+                        &out,
+                        &plan,
+                        &rows,
+                        Provenance::of(&scn, command_line()),
+                    )?;
+                    let files = out.commit()?;
+                    say(&format!("{r}\n"));
+                    print_files(&files);
+                }
+            }
+        }
+        Command::Merge { dirs, out } => {
+            let (plan, rows) = haulsim::merge_shards(&dirs)?;
             let out = OutputDir::create(&out, "study")?;
-            let s = p.study(&bars)?;
-            out.write("study.csv", s.to_csv().as_bytes())?;
-            haulsim::study_png(
-                &s,
-                &out.path("study.png"),
-                &caption("study (paper Fig. 9)", scn),
-            )?;
-            let mut summary = Summary::new(Provenance::of(scn, command_line()));
-            summary.study = Some(s.clone());
-            out.write("summary.json", summary.to_json().as_bytes())?;
+            let mut prov = Provenance::of(plan.base(), command_line());
+            for d in &dirs {
+                prov = prov.with_input(&d.join("shard.json"));
+            }
+            let r = haulsim::write_study(&out, &plan, &rows, prov)?;
             let files = out.commit()?;
-            say(&format!("{s}\n"));
+            say(&format!("{r}\n"));
             print_files(&files);
         }
         Command::Run { config, out } => {
-            let scn = load_scenario(config.as_deref())?;
+            let scn = load_scenario(config.as_deref(), &sets)?;
             let p = pipeline(scn, allow_large)?;
             let scn = p.scenario();
             p.check_work(haulsim::plausibility::Stage::Run)?;
@@ -487,6 +548,24 @@ fn run(cli: Cli) -> Result<(), Error> {
             summary.psd = Some(r.psd.summary.clone());
             summary.fatigue = Some(r.damage.summary());
             out.write("summary.json", summary.to_json().as_bytes())?;
+            let figures = haulsim::report::RunFigures {
+                road: haulsim::road_svg(&r.road, scn.road.psd.n_max, &caption("road", scn))?,
+                psd: haulsim::psd_svg(
+                    &r.psd,
+                    25.0f64.min(scn.run.sample_rate / 2.0),
+                    &caption("psd (paper Fig. 8)", scn),
+                )?,
+                life: haulsim::life_svg(
+                    &r.damage,
+                    &format!(
+                        "{}; {:.2} km",
+                        caption("fatigue", scn),
+                        r.damage.distance_m / 1e3
+                    ),
+                )?,
+            };
+            let html = haulsim::report::run_html(&summary, &r.damage, &figures)?;
+            out.write("report.html", html.as_bytes())?;
             let files = out.commit()?;
             say(&format!("{r}\n"));
             print_files(&files);

@@ -10,7 +10,7 @@ use crate::plot::{Figure, Panel, Series};
 use crate::psd_stage::{PSD_CHANNELS, PsdResult};
 use crate::road_stage::RoadReport;
 use crate::sink::{Chunk, RecordSink, Schema};
-use crate::study_stage::{HEIGHTS, RATIOS, StudyTable};
+use crate::study_stage::{PAPER_POINTS_H012, StudyPlan, StudyResult};
 
 /// Channels shown in `loads.png`.
 pub const PLOT_CHANNELS: [&str; 10] = [
@@ -107,6 +107,15 @@ impl RecordSink for LoadsPlot {
 /// `road.png`: the first sections of the profile, the PSDs and the coherence against their
 /// targets.
 pub fn road_png(r: &RoadReport, n_max: f64, path: &Path, caption: &str) -> Result<()> {
+    road_figure(r, n_max, caption).save(path)
+}
+
+/// `road.png` as SVG text.
+pub fn road_svg(r: &RoadReport, n_max: f64, caption: &str) -> Result<String> {
+    road_figure(r, n_max, caption).to_svg()
+}
+
+fn road_figure(r: &RoadReport, n_max: f64, caption: &str) -> Figure {
     let check = &r.check;
     let p = &r.preview;
     let span = p.x.last().copied().unwrap_or(0.0);
@@ -165,11 +174,19 @@ pub fn road_png(r: &RoadReport, n_max: f64, path: &Path, caption: &str) -> Resul
             },
         ],
     )
-    .save(path)
 }
 
 /// `psd.png`: the three PSDs on both roads up to `fmax` [Hz].
 pub fn psd_png(r: &PsdResult, fmax: f64, path: &Path, caption: &str) -> Result<()> {
+    psd_figure(r, fmax, caption).save(path)
+}
+
+/// `psd.png` as SVG text.
+pub fn psd_svg(r: &PsdResult, fmax: f64, caption: &str) -> Result<String> {
+    psd_figure(r, fmax, caption).to_svg()
+}
+
+fn psd_figure(r: &PsdResult, fmax: f64, caption: &str) -> Figure {
     let cut = |s: &signal::Spectrum| -> (Vec<f64>, Vec<f64>) {
         s.freq
             .iter()
@@ -210,7 +227,7 @@ pub fn psd_png(r: &PsdResult, fmax: f64, path: &Path, caption: &str) -> Result<(
             }
         })
         .collect();
-    Figure::new(caption, panels).save(path)
+    Figure::new(caption, panels)
 }
 
 /// Life classes of the map: decades of km.
@@ -224,6 +241,15 @@ fn class_of(life_km: f64, lo: i32) -> usize {
 /// `life.png`: a top view of the two side rails with each station coloured by its life
 /// decade (the shorter of its two flanges), and life along each rail.
 pub fn life_png(r: &DamageResult, path: &Path, caption: &str) -> Result<()> {
+    life_figure(r, caption).save(path)
+}
+
+/// `life.png` as SVG text.
+pub fn life_svg(r: &DamageResult, caption: &str) -> Result<String> {
+    life_figure(r, caption).to_svg()
+}
+
+fn life_figure(r: &DamageResult, caption: &str) -> Figure {
     let lives: &[LocationLife] = &r.lives;
     // Worst flange per station (x, y).
     let mut stations: Vec<(f64, f64, f64)> = Vec::new();
@@ -348,40 +374,140 @@ pub fn life_png(r: &DamageResult, path: &Path, caption: &str) -> Result<()> {
             },
         ],
     )
-    .save(path)
 }
 
-/// `study.png`: weakest life against boss ratio, one line per height, and the random road
-/// alone as reference.
-pub fn study_png(s: &StudyTable, path: &Path, caption: &str) -> Result<()> {
-    let mut series = Vec::new();
-    for (i, h) in HEIGHTS.iter().enumerate() {
-        let (x, y): (Vec<f64>, Vec<f64>) = s
-            .cases
-            .iter()
-            .filter(|c| c.height_m == *h && c.weakest_life_km.is_finite())
-            .map(|c| (100.0 * c.ratio, c.weakest_life_km))
-            .unzip();
-        series.push(Series::line(format!("H = {h} m"), x, y, i));
-    }
-    if let Some(b) = s.cases.first().filter(|c| c.weakest_life_km.is_finite()) {
-        series.push(Series::reference(
-            "random road alone",
-            vec![100.0 * RATIOS[0], 100.0 * RATIOS[3]],
-            vec![b.weakest_life_km; 2],
-            7,
-        ));
-    }
-    Figure::new(
-        caption,
-        vec![Panel {
-            title: "Life of the weakest location against boss-length ratio and height".into(),
-            x_label: "boss-length ratio [%]".into(),
-            y_label: "life [km]".into(),
+/// `study.png`: the paper's Fig. 9 with replicates ([`study_figure`]).
+pub fn study_png(r: &StudyResult, plan: &StudyPlan, path: &Path, caption: &str) -> Result<()> {
+    study_figure(r, plan, caption).save(path)
+}
+
+/// `study.svg`: the same figure as SVG text.
+pub fn study_svg(r: &StudyResult, plan: &StudyPlan, caption: &str) -> Result<String> {
+    study_figure(r, plan, caption).to_svg()
+}
+
+/// One line with markers per group of the first axis (the geometric-mean life over the
+/// seeds, i.e. the mean of log10 life) and its 95 % band, against the second axis (ratio
+/// in %); the reference case as a labelled band; the paper's points for H = 0.12 m; and a
+/// second panel of life against the first axis (H), one line per value of the second.
+fn study_figure(r: &StudyResult, plan: &StudyPlan, caption: &str) -> Figure {
+    let paper = plan.is_paper_grid();
+    let grid: Vec<&crate::StudyCase> = plan.cases.iter().filter(|c| !c.reference).collect();
+    let scale = |a: usize, v: f64| {
+        if plan.axes.get(a).map(String::as_str) == Some("road.bosses.ratio") { 100.0 * v } else { v }
+    };
+    let axis_label = |a: usize| match plan.axes.get(a).map(String::as_str) {
+        Some("road.bosses.ratio") => "boss-length ratio road.bosses.ratio [%]".to_string(),
+        Some("road.bosses.height") => "boss height H, road.bosses.height [m]".to_string(),
+        Some(k) => crate::study_stage::axis_column(k),
+        None => "case".into(),
+    };
+    let ten = |v: f64| 10f64.powf(v);
+    // Lines of cases grouped by axis `g`, abscissa axis `x`.
+    let panel_of = |g: usize, x: usize, title: String| -> Panel {
+        let mut groups: Vec<(String, Vec<&crate::StudyCase>)> = Vec::new();
+        for c in &grid {
+            let key = c.axis_values.get(g).map_or(String::new(), |v| format!("{v}"));
+            match groups.iter_mut().find(|q| q.0 == key) {
+                Some(q) => q.1.push(c),
+                None => groups.push((key, vec![*c])),
+            }
+        }
+        let mut series = Vec::new();
+        let mut xs_all = Vec::new();
+        for (i, (key, members)) in groups.iter().enumerate() {
+            let pts: Vec<(f64, &crate::CaseSummary)> = members
+                .iter()
+                .enumerate()
+                .map(|(j, c)| (c.axis_number(x).map_or(j as f64, |v| scale(x, v)), &r.cases[c.index]))
+                .collect();
+            let xs: Vec<f64> = pts.iter().map(|p| p.0).collect();
+            xs_all.extend(xs.iter().copied());
+            let name = plan.axes.get(g).map_or(String::new(), |k| match k.as_str() {
+                "road.bosses.height" => format!("H = {key} m"),
+                "road.bosses.ratio" => format!("ratio = {:.0} %", key.parse::<f64>().unwrap_or(0.0) * 100.0),
+                k => format!("{k} = {key}"),
+            });
+            if r.seeds > 1 {
+                series.push(Series::band(
+                    "",
+                    xs.clone(),
+                    pts.iter().map(|p| ten(p.1.ci95_low_log10_life)).collect(),
+                    pts.iter().map(|p| ten(p.1.ci95_high_log10_life)).collect(),
+                    i,
+                ));
+            }
+            series.push(Series::line_with_markers(
+                name,
+                xs,
+                pts.iter().map(|p| p.1.geometric_mean_life_km).collect(),
+                i,
+            ));
+        }
+        if let Some(refc) = plan.reference() {
+            let c = &r.cases[refc.index];
+            let lo = xs_all.iter().copied().fold(f64::INFINITY, f64::min);
+            let hi = xs_all.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            let name = if refc.label == "road.bosses.height = 0" {
+                "reference: the random road alone".to_string()
+            } else {
+                format!("reference: {}", refc.label)
+            };
+            if r.seeds > 1 {
+                series.push(Series::band(
+                    format!("{name}, 95 % CI"),
+                    vec![lo, hi],
+                    vec![ten(c.ci95_low_log10_life); 2],
+                    vec![ten(c.ci95_high_log10_life); 2],
+                    7,
+                ));
+            }
+            series.push(Series::reference(
+                if r.seeds > 1 { String::new() } else { name },
+                vec![lo, hi],
+                vec![c.geometric_mean_life_km; 2],
+                7,
+            ));
+        }
+        Panel {
+            title,
+            x_label: axis_label(x),
+            y_label: "life of the weakest location [km]".into(),
             log_y: true,
             series,
             ..Default::default()
-        }],
-    )
-    .save(path)
+        }
+    };
+    let n = r.seeds;
+    let mut panels = Vec::new();
+    if plan.axes.len() >= 2 {
+        let mut p1 = panel_of(
+            0,
+            1,
+            format!("Life against {} (geometric mean over {n} seeds, 95 % band), one line per {}", axis_label(1), axis_label(0)),
+        );
+        if paper {
+            p1.series.push(Series::crosses(
+                "paper, H = 0.12 m (1.391e6 km at 6 %, 9.212e5 km at 24 %)",
+                PAPER_POINTS_H012.iter().map(|p| 100.0 * p.0).collect(),
+                PAPER_POINTS_H012.iter().map(|p| p.1).collect(),
+                7,
+            ));
+        }
+        panels.push(p1);
+        panels.push(panel_of(
+            1,
+            0,
+            format!("Life against {} (geometric mean over {n} seeds, 95 % band)", axis_label(0)),
+        ));
+    } else {
+        panels.push(panel_of(
+            usize::MAX,
+            0,
+            format!("Life against {} (geometric mean over {n} seeds, 95 % band)", axis_label(0)),
+        ));
+    }
+    let mut f = Figure::new(caption, panels);
+    f.panel_height = 460;
+    f
 }

@@ -8,7 +8,7 @@
 //!    -> simulate    -> SimReport      (channel statistics, lift-off, contact)
 //!    -> psd         -> PsdResult      (random road alone vs long-waved road)
 //!    -> run         -> RunResult      (all of them, damage per location on the fly)
-//!    -> study       -> StudyTable     (weakest life against boss height and ratio)
+//!    -> study       -> StudyResult    (any grid of scenario keys x replicate seeds, statistics)
 //! ```
 //!
 //! Stages do not write files. Time histories (loads, wheel inputs, road grid) stream in
@@ -70,6 +70,7 @@ pub mod progress;
 pub mod provenance;
 mod psd_stage;
 pub mod rainflow_cmd;
+pub mod report;
 mod road_stage;
 pub mod scenario;
 mod sha256;
@@ -77,11 +78,15 @@ mod sim_stage;
 pub mod sink;
 pub mod stress;
 mod study_stage;
+pub mod study_stats;
 mod table_sink;
 mod wheels;
 
 pub use error::{Error, ErrorKind, Result};
-pub use figures::{LoadsPlot, PLOT_CHANNELS, life_png, psd_png, road_png, study_png};
+pub use figures::{
+    LoadsPlot, PLOT_CHANNELS, life_png, life_svg, psd_png, psd_svg, road_png, road_svg, study_png,
+    study_svg,
+};
 pub use life::{
     DamageResult, FatigueSettings, FatigueSummary, LifeAccumulator, LocationLife, WorstLocation,
     ranked,
@@ -98,7 +103,7 @@ pub use road_stage::{
 };
 pub use scenario::{
     ContactMode, FatigueParams, FileFormat, OutputParams, RoadProfileSpec, RunParams, Scenario,
-    SnParams,
+    SnParams, StudyAxis, StudyParams, parse_set, replicate_seed,
 };
 pub use sha256::sha256_hex;
 pub use sim_stage::{LiftOff, NamedStatics, NamedStats, SimReport, WheelContact};
@@ -106,6 +111,10 @@ pub use sink::{
     ChannelStats, Chunk, Column, CsvSink, NumberFormat, RecordSink, Schema, SelectColumns,
     StatisticsSink,
 };
-pub use study_stage::{HEIGHTS, RATIOS, StudyCase, StudyTable};
+pub use study_stage::{
+    CaseSummary, HeightFit, PAPER_CORRELATIONS, PAPER_POINTS_H012, PEAK_CHANNELS, Shard,
+    ShardInfo, StudyCase, StudyPlan, StudyResult, StudyRow, Trend, Verdict, axis_column,
+    merge_shards, parse_rows, rows_csv, rows_header, run_jobs, write_shard, write_study,
+};
 pub use table_sink::{TableFileSink, io_error, read_table_file};
 pub use wheels::{WheelTable, wheel_schema};

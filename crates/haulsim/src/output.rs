@@ -42,7 +42,7 @@ const OLD_PREFIX: &str = ".haulsim-old-";
 
 /// File names haulsim writes (a directory holding only these is a haulsim result, also
 /// from versions without a manifest).
-const KNOWN_FILES: [&str; 16] = [
+const KNOWN_FILES: [&str; 22] = [
     "scenario.toml",
     "road.csv",
     "wheel_inputs.csv",
@@ -56,6 +56,12 @@ const KNOWN_FILES: [&str; 16] = [
     "summary.json",
     "study.csv",
     "study.png",
+    "study.svg",
+    "study_summary.csv",
+    "study_trends.csv",
+    "study.parquet",
+    "shard.json",
+    "report.html",
     MANIFEST,
     "cycles.csv",
     "cycles.csv.json",

@@ -6,7 +6,6 @@ use std::path::Path;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, OnceLock};
 
-use rayon::prelude::*;
 
 use crate::error::{Error, Result};
 use crate::life::{DamageResult, FatigueSettings, LifeAccumulator, scenario_table};
@@ -18,7 +17,7 @@ use crate::scenario::{FileFormat, Scenario};
 use crate::sim_stage::{SimReport, simulate_pass};
 use crate::sink::{Chunk, Column, RecordSink, Schema};
 use crate::stress::LocationTable;
-use crate::study_stage::{StudyCase, StudyTable, grid};
+use crate::study_stage::StudyRow;
 use crate::wheels::{CHUNK, WheelSource, WheelTable};
 use road::{BossParams, ProfileRoad, RoadSource, SourceRoad, WheelInputStream, run_extent};
 use vehicle::{StaticLoads, TruckModel};
@@ -572,44 +571,20 @@ impl Pipeline {
         })
     }
 
-    /// The paper's parametric study (Fig. 9): the weakest life for every boss height and
-    /// ratio of [`crate::study_stage`], and the random road alone, all on the same random
-    /// tracks (generated once); cases in parallel, collected by index.
-    pub fn study(&self, progress: &dyn Progress) -> Result<StudyTable> {
-        let cases = grid();
-        self.check_work(crate::plausibility::Stage::Study { cases: cases.len() })?;
+    /// One job of a study: a stats-only pass over this pipeline's own road (its seed and
+    /// bosses), with the fatigue accumulators; returns the weakest location and the pass
+    /// statistics as a row of [`crate::StudyRows`] (case and replicate filled in by the
+    /// caller).
+    pub fn study_pass(&self, case: usize, replicate: usize, label: &str) -> Result<StudyRow> {
+        let s = &self.scenario;
         let road = self.road()?;
         let table = self.location_table()?;
-        progress.begin("study", cases.len() as u64);
-        let results: Vec<Result<StudyCase>> = cases
-            .par_iter()
-            .map(|&(h, r)| {
-                let c = self.study_case(road, &table, h, r);
-                progress.inc(1);
-                c
-            })
-            .collect();
-        progress.end();
-        Ok(StudyTable::new(results.into_iter().collect::<Result<_>>()?))
-    }
-
-    fn study_case(
-        &self,
-        road: &Arc<SourceRoad>,
-        table: &LocationTable,
-        height: f64,
-        ratio: f64,
-    ) -> Result<StudyCase> {
-        let s = &self.scenario;
-        let mut bosses = s.road.bosses;
-        bosses.height = height;
-        bosses.ratio = ratio;
-        let mut life = LifeAccumulator::new(table.clone(), s, &self.statics)?;
+        let mut life = LifeAccumulator::new(table, s, &self.statics)?;
         let pass = simulate_pass(
             s,
             &self.model,
             &self.statics,
-            self.road_wheels(road, &bosses)?,
+            self.road_wheels(road, &s.road.bosses)?,
             "study case",
             &mut [&mut life],
             None,
@@ -617,20 +592,9 @@ impl Pipeline {
         )?;
         let lives = life.lives(pass.distance_m);
         crate::plausibility::check_lives("study", &lives, || {
-            format!(
-                "the scenario with road.bosses.height = {height} m, road.bosses.ratio = {ratio}"
-            )
+            format!("the study case {label} with road.seed = {}", s.road.seed)
         })?;
-        let w = crate::life::ranked(&lives).first().map(|l| (*l).clone());
-        Ok(StudyCase {
-            height_m: height,
-            ratio,
-            weakest_life_km: w.as_ref().map_or(f64::INFINITY, |l| l.life_km),
-            weakest_location: w.as_ref().map_or(String::new(), |l| l.location.clone()),
-            weakest_region: w.map_or(String::new(), |l| l.region),
-            lift_off_events: pass.lift_off_count(),
-            min_tire_load_n: pass.min_total_tire_load_n(),
-        })
+        Ok(StudyRow::new(case, replicate, s.road.seed, &lives, &pass))
     }
 
     /// Natural frequencies, damping ratios and dominant DOFs of the truck, with its state

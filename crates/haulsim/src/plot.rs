@@ -37,6 +37,12 @@ pub struct Series {
     pub dashed: bool,
     /// Draw markers instead of a line.
     pub markers: bool,
+    /// Draw markers on the line too.
+    pub line_markers: bool,
+    /// Markers as crosses (else filled circles).
+    pub cross: bool,
+    /// A band: filled between `y` (lower) and these upper values, no line.
+    pub upper: Option<Vec<f64>>,
 }
 
 impl Series {
@@ -49,6 +55,45 @@ impl Series {
             color,
             dashed: false,
             markers: false,
+            line_markers: false,
+            cross: false,
+            upper: None,
+        }
+    }
+
+    /// A line with a marker at every point.
+    pub fn line_with_markers(
+        label: impl Into<String>,
+        x: Vec<f64>,
+        y: Vec<f64>,
+        color: usize,
+    ) -> Series {
+        Series {
+            line_markers: true,
+            ..Series::line(label, x, y, color)
+        }
+    }
+
+    /// A translucent band between `lower` and `upper`.
+    pub fn band(
+        label: impl Into<String>,
+        x: Vec<f64>,
+        lower: Vec<f64>,
+        upper: Vec<f64>,
+        color: usize,
+    ) -> Series {
+        Series {
+            upper: Some(upper),
+            ..Series::line(label, x, lower, color)
+        }
+    }
+
+    /// Cross markers (for points from a publication).
+    pub fn crosses(label: impl Into<String>, x: Vec<f64>, y: Vec<f64>, color: usize) -> Series {
+        Series {
+            markers: true,
+            cross: true,
+            ..Series::line(label, x, y, color)
         }
     }
 
@@ -129,15 +174,42 @@ impl Figure {
         }
     }
 
-    /// Renders the figure as a PNG file.
-    pub fn save(&self, path: &Path) -> Result<()> {
-        register_font();
+    fn size(&self) -> (u32, u32) {
         let cols = self.columns.max(1);
         let rows = self.panels.len().div_ceil(cols).max(1);
-        let w = self.panel_width * cols as u32;
-        let h = self.panel_height * rows as u32 + 40;
-        let root = BitMapBackend::new(path, (w, h)).into_drawing_area();
-        let e = |e: String| Error::internal(format!("plot {}: {e}", path.display()));
+        (
+            self.panel_width * cols as u32,
+            self.panel_height * rows as u32 + 40,
+        )
+    }
+
+    /// Renders the figure as SVG text (line plots stay sharp when zoomed).
+    pub fn to_svg(&self) -> Result<String> {
+        register_font();
+        let mut text = String::new();
+        {
+            let root = SVGBackend::with_string(&mut text, self.size()).into_drawing_area();
+            self.draw(&root, "SVG")?;
+            root.present()
+                .map_err(|x| Error::internal(format!("plot SVG: {x}")))?;
+        }
+        Ok(text)
+    }
+
+    /// Writes the figure as an SVG file.
+    pub fn save_svg(&self, path: &Path) -> Result<()> {
+        let text = self.to_svg()?;
+        crate::output::write_file_atomic(path, text.as_bytes())
+    }
+
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, plotters::coord::Shift>,
+        what: &str,
+    ) -> Result<()> {
+        let cols = self.columns.max(1);
+        let rows = self.panels.len().div_ceil(cols).max(1);
+        let e = |e: String| Error::internal(format!("plot {what}: {e}"));
         root.fill(&WHITE).map_err(|x| e(x.to_string()))?;
         let (top, body) = root.split_vertically(40);
         top.draw(&Text::new(
@@ -150,6 +222,14 @@ impl Figure {
         for (panel, area) in self.panels.iter().zip(areas.iter()) {
             draw_panel(panel, area, self.panel_width).map_err(e)?;
         }
+        Ok(())
+    }
+
+    /// Renders the figure as a PNG file.
+    pub fn save(&self, path: &Path) -> Result<()> {
+        register_font();
+        let root = BitMapBackend::new(path, self.size()).into_drawing_area();
+        self.draw(&root, &path.display().to_string())?;
         root.present()
             .map_err(|x| Error::write(path, std::io::Error::other(x.to_string())))?;
         Ok(())
@@ -172,7 +252,9 @@ fn finite_range(vals: impl Iterator<Item = f64>, log: bool) -> Option<(f64, f64)
         if hi / lo < 1.0001 {
             return Some((lo / 2.0, hi * 2.0));
         }
-        return Some((lo, hi));
+        // 4 % of the decades on either side, so that no line lies on the frame.
+        let pad = (hi / lo).powf(0.04);
+        return Some((lo / pad, hi * pad));
     }
     if hi - lo <= f64::EPSILON * hi.abs().max(1.0) {
         let d = if hi == 0.0 { 1.0 } else { hi.abs() * 0.1 };
@@ -238,8 +320,15 @@ fn draw_panel<DB: DrawingBackend>(
 ) -> std::result::Result<(), String> {
     let xr = finite_range(p.series.iter().flat_map(|s| s.x.iter().copied()), p.log_x)
         .unwrap_or((1.0, 10.0));
-    let yr = finite_range(p.series.iter().flat_map(|s| s.y.iter().copied()), p.log_y)
-        .unwrap_or((1.0, 10.0));
+    let yr = finite_range(
+        p.series.iter().flat_map(|s| {
+            s.y.iter()
+                .copied()
+                .chain(s.upper.iter().flat_map(|u| u.iter().copied()))
+        }),
+        p.log_y,
+    )
+    .unwrap_or((1.0, 10.0));
     let mut b = ChartBuilder::on(area);
     b.caption(&p.title, ("sans-serif", 17))
         .margin(8)
@@ -279,9 +368,49 @@ fn draw_panel<DB: DrawingBackend>(
                 } else {
                     c.stroke_width(2)
                 };
-                let drawn = if s.markers {
+                let drawn = if let Some(upper) = &s.upper {
+                    let mut poly: Vec<(f64, f64)> = Vec::new();
+                    let ok = |x: f64, y: f64| {
+                        x.is_finite()
+                            && y.is_finite()
+                            && (!p.log_x || x > 0.0)
+                            && (!p.log_y || y > 0.0)
+                    };
+                    for (i, (x, y)) in s.x.iter().zip(&s.y).enumerate() {
+                        if ok(*x, *y) && upper.get(i).is_some_and(|u| ok(*x, *u)) {
+                            poly.push((*x, *y));
+                        }
+                    }
+                    for (i, (x, y)) in s.x.iter().zip(&s.y).enumerate().rev() {
+                        if ok(*x, *y) && upper.get(i).is_some_and(|u| ok(*x, *u)) {
+                            poly.push((*x, upper[i]));
+                        }
+                    }
+                    let fill = c.mix(0.18).filled();
+                    let d = chart
+                        .draw_series(std::iter::once(Polygon::new(poly, fill)))
+                        .map_err(|e| e.to_string())?;
+                    if !s.label.is_empty() {
+                        any_label = true;
+                        d.label(s.label.clone()).legend(move |(x, y)| {
+                            Rectangle::new([(x, y - 5), (x + 18, y + 5)], c.mix(0.3).filled())
+                        });
+                    }
+                    continue;
+                } else if s.markers && s.cross {
+                    chart
+                        .draw_series(pts.iter().map(|pt| Cross::new(*pt, 7, c.stroke_width(3))))
+                        .map_err(|e| e.to_string())?
+                } else if s.markers {
                     chart
                         .draw_series(pts.iter().map(|pt| Circle::new(*pt, 4, c.filled())))
+                        .map_err(|e| e.to_string())?
+                } else if s.line_markers {
+                    chart
+                        .draw_series(pts.iter().map(|pt| Circle::new(*pt, 4, c.filled())))
+                        .map_err(|e| e.to_string())?;
+                    chart
+                        .draw_series(LineSeries::new(pts, style))
                         .map_err(|e| e.to_string())?
                 } else if s.dashed {
                     chart

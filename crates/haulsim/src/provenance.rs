@@ -143,7 +143,7 @@ pub struct Summary {
     pub fatigue: Option<crate::FatigueSummary>,
     /// The study (`study`).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub study: Option<crate::StudyTable>,
+    pub study: Option<crate::StudyResult>,
 }
 
 impl Summary {

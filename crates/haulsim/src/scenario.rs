@@ -49,6 +49,16 @@ struct RawScenario {
     fatigue: Option<RawFatigue>,
     #[serde(skip_serializing_if = "Option::is_none")]
     output: Option<RawOutput>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    study: Option<RawStudy>,
+}
+
+#[derive(Debug, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+struct RawStudy {
+    seeds: Option<i64>,
+    axes: Option<toml::Table>,
+    reference: Option<toml::Table>,
 }
 
 #[derive(Debug, Default, Deserialize, Serialize)]
@@ -523,6 +533,8 @@ pub struct Scenario {
     pub fatigue: FatigueParams,
     /// `[output]`.
     pub output: OutputParams,
+    /// `[study]`: the grid of the `study` command.
+    pub study: StudyParams,
     source: Source,
 }
 
@@ -546,6 +558,7 @@ impl Scenario {
             run: RunParams::default(),
             fatigue: FatigueParams::default(),
             output: OutputParams::default(),
+            study: StudyParams::default(),
             source: Source {
                 origin: EMBEDDED_ORIGIN.to_string(),
                 text: DEFAULT_SCENARIO_TOML.to_string(),
@@ -594,6 +607,7 @@ impl Scenario {
         let run = build_run(raw.run.unwrap_or_default(), &ctx)?;
         let fatigue = build_fatigue(raw.fatigue.unwrap_or_default(), &ctx)?;
         let output = build_output(raw.output.unwrap_or_default(), &ctx)?;
+        let study = build_study(raw.study.unwrap_or_default(), &ctx)?;
         let scn = Scenario {
             road,
             road_profile,
@@ -602,6 +616,7 @@ impl Scenario {
             run,
             fatigue,
             output,
+            study,
             source,
         };
         scn.road.validate().map_err(|e| scn.road_error(e))?;
@@ -833,8 +848,335 @@ impl Scenario {
                 channels: Some(self.output.channels.clone()),
                 road_files: Some(self.output.road_files.name().to_string()),
             }),
+            study: Some(RawStudy {
+                seeds: Some(self.study.seeds as i64),
+                axes: Some(
+                    self.study
+                        .axes
+                        .iter()
+                        .map(|a| (a.key.clone(), toml::Value::Array(a.values.clone())))
+                        .collect(),
+                ),
+                reference: Some(self.study.reference.iter().cloned().collect()),
+            }),
         }
     }
+
+    /// The resolved scenario as a TOML table (every key; [`Scenario::resolved_toml`]).
+    pub fn resolved_table(&self) -> toml::Table {
+        toml::Table::try_from(self.to_raw()).unwrap_or_default()
+    }
+
+    /// Parses `text` like [`Scenario::from_toml`] after applying the command line's
+    /// `--set key=value` overrides (`sets`, checked by [`parse_set`]) to it. Without
+    /// overrides this is [`Scenario::from_toml`]; with them, messages name the origin
+    /// "`origin` with --set ...".
+    pub fn from_toml_with(text: &str, origin: &str, sets: &[(String, toml::Value)]) -> Result<Scenario> {
+        if sets.is_empty() {
+            return Scenario::from_toml(text, origin);
+        }
+        let mut table: toml::Table = match text.parse() {
+            Ok(t) => t,
+            // The parser reports the syntax error with its line and column.
+            Err(_) => return Scenario::from_toml(text, origin),
+        };
+        for (k, v) in sets {
+            set_dotted(&mut table, k, v.clone());
+        }
+        let shown: Vec<String> = sets.iter().map(|(k, v)| format!("{k}={v}")).collect();
+        let text = toml::to_string(&table)
+            .map_err(|e| Error::internal(format!("cannot write the overridden scenario: {e}")))?;
+        Scenario::from_toml(&text, &format!("{origin} with --set {}", shown.join(" --set ")))
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// `[study]` and `--set`: dotted scenario keys with values
+
+/// `[study]`: the grid of the `study` command.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StudyParams {
+    /// The axes, in order: every combination of their values is a case (the first axis
+    /// varies slowest). The first axis groups the cases of the trend analysis, the second is
+    /// its abscissa (the paper: boss height, then boss-length ratio).
+    pub axes: Vec<StudyAxis>,
+    /// Overrides of the reference case (the random road alone by default:
+    /// `road.bosses.height = 0`); empty = no reference case.
+    pub reference: Vec<(String, toml::Value)>,
+    /// Replicates per case: seeds derived from the base seed ([`replicate_seed`]) [-].
+    pub seeds: usize,
+}
+
+/// One axis of a study: a dotted scenario key and its values.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StudyAxis {
+    /// Dotted scenario key (`road.bosses.height`).
+    pub key: String,
+    /// Its values, each of the key's type.
+    pub values: Vec<toml::Value>,
+}
+
+/// The paper's boss heights [m].
+pub const PAPER_HEIGHTS: [f64; 4] = [0.04, 0.08, 0.12, 0.15];
+/// The paper's boss-length ratios [-].
+pub const PAPER_RATIOS: [f64; 4] = [0.06, 0.12, 0.18, 0.24];
+/// Most replicates per case [-].
+pub const MAX_SEEDS: usize = 100_000;
+
+impl Default for StudyParams {
+    /// The paper's grid (4 heights x 4 ratios), the random road alone as reference, 10 seeds.
+    fn default() -> StudyParams {
+        let floats = |v: &[f64]| v.iter().map(|x| toml::Value::Float(*x)).collect();
+        StudyParams {
+            axes: vec![
+                StudyAxis {
+                    key: "road.bosses.height".into(),
+                    values: floats(&PAPER_HEIGHTS),
+                },
+                StudyAxis {
+                    key: "road.bosses.ratio".into(),
+                    values: floats(&PAPER_RATIOS),
+                },
+            ],
+            reference: vec![("road.bosses.height".into(), toml::Value::Float(0.0))],
+            seeds: 10,
+        }
+    }
+}
+
+/// The seed of replicate `j` of a case whose scenario has `base` as its road seed: `base`
+/// itself for replicate 0, otherwise 53 bits of SplitMix64 of `base` and `j` (so a study of
+/// one seed is the plain run, and every seed fits TOML and JSON integers exactly).
+pub fn replicate_seed(base: u64, j: usize) -> u64 {
+    if j == 0 {
+        return base;
+    }
+    splitmix64(base ^ (j as u64).wrapping_mul(0xD1B5_4A32_D192_ED03)) >> 11
+}
+
+/// SplitMix64 (Steele, Lea and Flood 2014): one step from `x`.
+pub fn splitmix64(x: u64) -> u64 {
+    let mut z = x.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+fn plain_defaults_table() -> &'static toml::Table {
+    static T: std::sync::OnceLock<toml::Table> = std::sync::OnceLock::new();
+    T.get_or_init(|| {
+        let mut t = Scenario {
+            road: RoadParams::default(),
+            road_profile: None,
+            road_class: RoadClass::B,
+            vehicle: VehicleParams::default(),
+            run: RunParams::default(),
+            fatigue: FatigueParams::default(),
+            output: OutputParams::default(),
+            study: StudyParams::default(),
+            source: Source {
+                origin: String::new(),
+                text: String::new(),
+            },
+        }
+        .resolved_table();
+        // Of [study], only `seeds` is a plain key (axes and reference are tables of keys).
+        if let Some(toml::Value::Table(st)) = t.get_mut("study") {
+            st.remove("axes");
+            st.remove("reference");
+        }
+        t
+    })
+}
+
+/// The value of a dotted key in a TOML table (`None` when a part is missing).
+pub fn get_dotted<'a>(table: &'a toml::Table, key: &str) -> Option<&'a toml::Value> {
+    let mut parts = key.split('.');
+    let first = parts.next()?;
+    let mut v = table.get(first)?;
+    for p in parts {
+        v = v.as_table()?.get(p)?;
+    }
+    Some(v)
+}
+
+/// Sets a dotted key in a TOML table, creating the tables on the way.
+pub fn set_dotted(table: &mut toml::Table, key: &str, value: toml::Value) {
+    let parts: Vec<&str> = key.split('.').collect();
+    let mut t = table;
+    for p in &parts[..parts.len() - 1] {
+        let entry = t
+            .entry(p.to_string())
+            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        if !entry.is_table() {
+            *entry = toml::Value::Table(toml::Table::new());
+        }
+        t = match entry.as_table_mut() {
+            Some(t) => t,
+            None => return,
+        };
+    }
+    t.insert(parts[parts.len() - 1].to_string(), value);
+}
+
+fn type_name(v: &toml::Value) -> &'static str {
+    match v {
+        toml::Value::String(_) => "a string",
+        toml::Value::Integer(_) => "an integer",
+        toml::Value::Float(_) => "a number",
+        toml::Value::Boolean(_) => "true or false",
+        toml::Value::Datetime(_) => "a date",
+        toml::Value::Array(_) => "a list",
+        toml::Value::Table(_) => "a table",
+    }
+}
+
+/// Checks that `key` is a scenario key (every key of the resolved scenario except
+/// `[study]`'s) and that `value` has its type; an integer is taken for a number. Returns the
+/// value in the key's type, or the message of what is wrong.
+pub fn check_scenario_value(key: &str, value: toml::Value) -> std::result::Result<toml::Value, String> {
+    let defaults = plain_defaults_table();
+    let Some(expected) = get_dotted(defaults, key).filter(|v| !v.is_table()) else {
+        let mut near: Vec<String> = Vec::new();
+        collect_keys("", defaults, &mut near);
+        let last = key.rsplit('.').next().unwrap_or(key);
+        let like: Vec<&String> = near
+            .iter()
+            .filter(|k| k.rsplit('.').next() == Some(last) || k.starts_with(key))
+            .take(4)
+            .collect();
+        let hint = if like.is_empty() {
+            "expected a dotted scenario key such as road.bosses.height (`haulsim config` lists them all)".to_string()
+        } else {
+            format!(
+                "expected a dotted scenario key; did you mean {}?",
+                like.iter().map(|k| k.as_str()).collect::<Vec<_>>().join(", ")
+            )
+        };
+        return Err(format!("unknown scenario key "{key}": {hint}"));
+    };
+    match (expected, value) {
+        (toml::Value::Float(_), toml::Value::Integer(i)) => Ok(toml::Value::Float(i as f64)),
+        (e, v) if std::mem::discriminant(e) == std::mem::discriminant(&v) => Ok(v),
+        (e, v) => Err(format!(
+            "expected {} (like the default {e}), got {} {v}",
+            type_name(e),
+            type_name(&v)
+        )),
+    }
+}
+
+fn collect_keys(prefix: &str, t: &toml::Table, out: &mut Vec<String>) {
+    for (k, v) in t {
+        let key = if prefix.is_empty() {
+            k.clone()
+        } else {
+            format!("{prefix}.{k}")
+        };
+        match v {
+            toml::Value::Table(inner) => collect_keys(&key, inner, out),
+            _ => out.push(key),
+        }
+    }
+}
+
+/// Parses one `--set key=value`: the value as a TOML value (`0.12`, `"B"`, `true`,
+/// `["FSA_N"]`), or a bare word as a string (`--set road.class=C`); the key must be a
+/// scenario key and the value of its type. Errors name the option and the key (exit 2).
+pub fn parse_set(arg: &str) -> Result<(String, toml::Value)> {
+    let Some((k, v)) = arg.split_once('=') else {
+        return Err(Error::option(
+            "--set",
+            format!("expected key=value (e.g. --set road.bosses.height=0.12), got "{arg}""),
+        ));
+    };
+    let key = k.trim().to_string();
+    let v = v.trim();
+    let value = match format!("v = {v}").parse::<toml::Table>() {
+        Ok(mut t) => t.remove("v").unwrap_or(toml::Value::String(v.to_string())),
+        Err(_) => toml::Value::String(v.to_string()),
+    };
+    let value = check_scenario_value(&key, value)
+        .map_err(|m| Error::option(&format!("--set {key}"), m))?;
+    Ok((key, value))
+}
+
+fn build_study(raw: RawStudy, ctx: &Ctx) -> Result<StudyParams> {
+    let d = StudyParams::default();
+    let seeds = match raw.seeds {
+        None => d.seeds,
+        Some(n) if n >= 1 && n as u64 <= MAX_SEEDS as u64 => n as usize,
+        Some(n) => {
+            return Err(ctx.err(
+                "study.seeds",
+                format!("expected a number of replicates 1..={MAX_SEEDS}, got {n}"),
+            ));
+        }
+    };
+    let axes = match raw.axes {
+        None => d.axes,
+        Some(t) => {
+            if t.is_empty() {
+                return Err(ctx.err(
+                    "study.axes",
+                    "expected at least one axis, e.g. { \"road.bosses.height\" = [0.04, 0.08] }",
+                ));
+            }
+            let mut axes = Vec::new();
+            for (key, v) in t {
+                let at = format!("study.axes.{key}");
+                let toml::Value::Array(values) = v else {
+                    return Err(ctx.err(
+                        "study.axes",
+                        format!("axis \"{key}\": expected a list of values, got {}", type_name(&v)),
+                    ));
+                };
+                if values.is_empty() {
+                    return Err(ctx.err(
+                        "study.axes",
+                        format!("axis \"{key}\" is empty: expected at least one value"),
+                    ));
+                }
+                if key.starts_with("study.") || key == "study" {
+                    return Err(ctx.err("study.axes", format!("axis \"{key}\": a study cannot vary [study]")));
+                }
+                let mut out = Vec::new();
+                for (i, x) in values.into_iter().enumerate() {
+                    let x = check_scenario_value(&key, x).map_err(|m| {
+                        let mut e = ctx.err("study.axes", format!("axis \"{key}\", value {}: {m}", i + 1));
+                        if let Error::Config { key: k, .. } = &mut e {
+                            *k = at.clone();
+                        }
+                        e
+                    })?;
+                    if out.contains(&x) {
+                        return Err(ctx.err("study.axes", format!("axis \"{key}\": value {x} repeated")));
+                    }
+                    out.push(x);
+                }
+                axes.push(StudyAxis { key, values: out });
+            }
+            axes
+        }
+    };
+    let reference = match raw.reference {
+        None => d.reference,
+        Some(t) => {
+            let mut out = Vec::new();
+            for (key, v) in t {
+                let v = check_scenario_value(&key, v).map_err(|m| {
+                    ctx.err("study.reference", format!("\"{key}\": {m}"))
+                })?;
+                out.push((key, v));
+            }
+            out
+        }
+    };
+    Ok(StudyParams {
+        axes,
+        reference,
+        seeds,
+    })
 }
 
 /// 1-based line and column of a byte offset.
