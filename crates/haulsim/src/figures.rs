@@ -475,6 +475,7 @@ fn study_figure(r: &StudyResult, plan: &StudyPlan, caption: &str) -> Figure {
             y_label: "life of the weakest location [km]".into(),
             log_y: true,
             series,
+            legend_middle: true,
             ..Default::default()
         }
     };

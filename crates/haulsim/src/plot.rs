@@ -129,6 +129,8 @@ pub struct Panel {
     pub log_y: bool,
     /// The series.
     pub series: Vec<Series>,
+    /// Legend at the middle right (else the upper right).
+    pub legend_middle: bool,
 }
 
 /// A figure: panels laid out in `columns` columns.
@@ -194,12 +196,6 @@ impl Figure {
                 .map_err(|x| Error::internal(format!("plot SVG: {x}")))?;
         }
         Ok(text)
-    }
-
-    /// Writes the figure as an SVG file.
-    pub fn save_svg(&self, path: &Path) -> Result<()> {
-        let text = self.to_svg()?;
-        crate::output::write_file_atomic(path, text.as_bytes())
     }
 
     fn draw<DB: DrawingBackend>(
@@ -434,7 +430,11 @@ fn draw_panel<DB: DrawingBackend>(
                     .background_style(WHITE.mix(0.85))
                     .border_style(BLACK)
                     .label_font(("sans-serif", 14))
-                    .position(SeriesLabelPosition::UpperRight)
+                    .position(if p.legend_middle {
+                        SeriesLabelPosition::MiddleRight
+                    } else {
+                        SeriesLabelPosition::UpperRight
+                    })
                     .draw()
                     .map_err(|e| e.to_string())?;
             }

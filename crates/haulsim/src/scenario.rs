@@ -1053,7 +1053,7 @@ pub fn check_scenario_value(key: &str, value: toml::Value) -> std::result::Resul
                 like.iter().map(|k| k.as_str()).collect::<Vec<_>>().join(", ")
             )
         };
-        return Err(format!("unknown scenario key "{key}": {hint}"));
+        return Err(format!("unknown scenario key \"{key}\": {hint}"));
     };
     match (expected, value) {
         (toml::Value::Float(_), toml::Value::Integer(i)) => Ok(toml::Value::Float(i as f64)),
@@ -1087,7 +1087,7 @@ pub fn parse_set(arg: &str) -> Result<(String, toml::Value)> {
     let Some((k, v)) = arg.split_once('=') else {
         return Err(Error::option(
             "--set",
-            format!("expected key=value (e.g. --set road.bosses.height=0.12), got "{arg}""),
+            format!("expected key=value (e.g. --set road.bosses.height=0.12), got \"{arg}\""),
         ));
     };
     let key = k.trim().to_string();

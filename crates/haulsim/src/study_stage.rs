@@ -313,8 +313,13 @@ pub fn run_jobs(
     rows.into_iter().collect()
 }
 
+/// Shortest round-trip text of a number (ryu), `inf`, `-inf` or `NaN`.
 fn num(v: f64) -> String {
-    format!("{v:e}")
+    if v.is_finite() {
+        ryu::Buffer::new().format_finite(v).to_string()
+    } else {
+        format!("{v}")
+    }
 }
 
 fn unit_suffix(key: &str) -> String {
