@@ -521,33 +521,34 @@ fn fatigue_rejects_mismatched_tables_without_partial_output() {
 #[test]
 fn val_study_reproduces_the_papers_trends_on_a_short_road() {
     let d = tempfile::tempdir().unwrap();
-    write(d.path(), "s.toml", "[road]\nlength = 300.0\n");
+    // One seed: the paper's grid (the default [study]) on one realization, as the paper did.
+    write(d.path(), "s.toml", "[road]\nlength = 300.0\n[study]\nseeds = 1\n");
     let o = haulsim(&["study", "--config", "s.toml", "--out", "st"], d.path());
     assert!(o.status.success(), "{:?}", text(&o));
     let csv = std::fs::read_to_string(d.path().join("st/study.csv")).unwrap();
-    let rows: Vec<Vec<String>> = csv
-        .lines()
-        .filter(|l| !l.starts_with('#'))
-        .skip(1)
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap_or_else(|| panic!("no column {name} in {header:?}"));
+    let (h_col, r_col, ref_col) = (col("road.bosses.height_m"), col("road.bosses.ratio"), col("reference"));
+    let (life_col, lift_col) = (col("weakest_life_km"), col("lift_off_events"));
+    let rows: Vec<Vec<String>> = lines
         .map(|l| l.split(',').map(|s| s.to_string()).collect())
         .collect();
     assert_eq!(
         rows.len(),
         17,
-        "the random road alone and 4 heights x 4 ratios"
+        "the random road alone and 4 heights x 4 ratios, one seed each"
     );
-    let life = |h: &str, r: &str| -> f64 {
+    assert_eq!(rows[0][ref_col], "true");
+    assert_eq!(rows[0][h_col], "0");
+    let find = |h: &str, r: &str| {
         rows.iter()
-            .find(|c| c[0] == h && c[1] == r)
-            .map(|c| c[2].parse().unwrap())
-            .unwrap()
+            .find(|c| c[ref_col] == "false" && c[h_col] == h && c[r_col] == r)
+            .unwrap_or_else(|| panic!("no case H = {h}, ratio = {r}"))
     };
-    let lift = |h: &str, r: &str| -> usize {
-        rows.iter()
-            .find(|c| c[0] == h && c[1] == r)
-            .map(|c| c[5].parse().unwrap())
-            .unwrap()
-    };
+    let life = |h: &str, r: &str| -> f64 { find(h, r)[life_col].parse().unwrap() };
+    let lift = |h: &str, r: &str| -> usize { find(h, r)[lift_col].parse().unwrap() };
+    let reference: f64 = rows[0][life_col].parse().unwrap();
     // docs/model.md §2.4: no lift-off at H = 0.04 m, lift-off from H = 0.08 m on.
     assert_eq!(lift("0.04", "0.24"), 0);
     assert!(lift("0.15", "0.24") > 0);
@@ -557,9 +558,11 @@ fn val_study_reproduces_the_papers_trends_on_a_short_road() {
             life("0.15", r) < life("0.08", r) && life("0.08", r) < life("0.04", r),
             "ratio {r}"
         );
-        assert!(life("0.04", r) < life("0", "0"), "ratio {r}");
+        assert!(life("0.04", r) < reference, "ratio {r}");
     }
-    assert!(d.path().join("st/study.png").exists());
+    for f in ["study.png", "study.svg", "study_summary.csv", "study_trends.csv", "summary.json", "report.html"] {
+        assert!(d.path().join("st").join(f).exists(), "{f}");
+    }
 }
 
 #[test]

@@ -160,6 +160,7 @@ fn road_figure(r: &RoadReport, n_max: f64, caption: &str) -> Figure {
                         7,
                     ),
                 ],
+                ..Default::default()
             },
             Panel {
                 title: "Left/right magnitude-squared coherence".into(),

@@ -96,7 +96,7 @@ fn one_road_for_every_stage_and_sinks_see_whole_histories() {
     // More stages on the same pipeline: still one road.
     p.psd(&NoProgress).unwrap();
     p.road_stage(None, None, &NoProgress).unwrap();
-    p.study(&NoProgress).unwrap();
+    p.study_pass(0, 0, "the base scenario").unwrap();
     assert_eq!(p.road_generations(), 1);
     // The run's PSDs equal those of the psd stage (same road, same passes).
     let psd = p.psd(&NoProgress).unwrap();
