@@ -450,13 +450,13 @@ fn study_figure(r: &StudyResult, plan: &StudyPlan, caption: &str) -> Figure {
             let lo = xs_all.iter().copied().fold(f64::INFINITY, f64::min);
             let hi = xs_all.iter().copied().fold(f64::NEG_INFINITY, f64::max);
             let name = if refc.label == "road.bosses.height = 0" {
-                "reference: the random road alone".to_string()
+                "reference: random road alone".to_string()
             } else {
                 format!("reference: {}", refc.label)
             };
             if r.seeds > 1 {
                 series.push(Series::band(
-                    format!("{name}, 95 % CI"),
+                    format!("{name} (95 % CI)"),
                     vec![lo, hi],
                     vec![ten(c.ci95_low_log10_life); 2],
                     vec![ten(c.ci95_high_log10_life); 2],
@@ -476,7 +476,7 @@ fn study_figure(r: &StudyResult, plan: &StudyPlan, caption: &str) -> Figure {
             y_label: "life of the weakest location [km]".into(),
             log_y: true,
             series,
-            legend_middle: true,
+            legend_auto: true,
             ..Default::default()
         }
     };
@@ -490,7 +490,7 @@ fn study_figure(r: &StudyResult, plan: &StudyPlan, caption: &str) -> Figure {
         );
         if paper {
             p1.series.push(Series::crosses(
-                "paper, H = 0.12 m (1.391e6 km at 6 %, 9.212e5 km at 24 %)",
+                "paper, H = 0.12 m (its Fig. 9)",
                 PAPER_POINTS_H012.iter().map(|p| 100.0 * p.0).collect(),
                 PAPER_POINTS_H012.iter().map(|p| p.1).collect(),
                 7,

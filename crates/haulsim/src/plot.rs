@@ -129,8 +129,8 @@ pub struct Panel {
     pub log_y: bool,
     /// The series.
     pub series: Vec<Series>,
-    /// Legend at the middle right (else the upper right).
-    pub legend_middle: bool,
+    /// Legend where it covers the fewest drawn points (else the upper right).
+    pub legend_auto: bool,
 }
 
 /// A figure: panels laid out in `columns` columns.
@@ -309,6 +309,91 @@ fn tick(v: f64, log: bool) -> String {
     s.to_string()
 }
 
+/// Where the legend of `p` covers the fewest drawn points: of a grid of positions in the
+/// plotting area (`dim` pixels; `pixel` maps data to area pixels), the first with the fewest
+/// points of the lines (sampled every few pixels) and of the bands (their edges and inside)
+/// under the legend's box, whose size comes from the labels' text sizes (`text`).
+fn legend_spot(
+    p: &Panel,
+    dim: (u32, u32),
+    pixel: &dyn Fn(f64, f64) -> Option<(f64, f64)>,
+    text: impl Fn(&str) -> (u32, u32),
+) -> SeriesLabelPosition {
+    let labels: Vec<&str> = p
+        .series
+        .iter()
+        .filter(|s| !s.label.is_empty())
+        .map(|s| s.label.as_str())
+        .collect();
+    let (mut w, mut h) = (0u32, 0u32);
+    for l in &labels {
+        let (tw, th) = text(l);
+        w = w.max(tw);
+        h += th.max(14) + 4;
+    }
+    // plotters' legend: 30 px for the symbol and 10 px of margin on every side.
+    let (w, h) = (w as f64 + 50.0, h as f64 + 20.0);
+    let mut pts: Vec<(f64, f64)> = Vec::new();
+    let mut line = |a: Option<(f64, f64)>, b: Option<(f64, f64)>| {
+        if let (Some(a), Some(b)) = (a, b) {
+            let steps = ((b.0 - a.0).hypot(b.1 - a.1) / 4.0).ceil().clamp(1.0, 2000.0) as usize;
+            for k in 0..=steps {
+                let f = k as f64 / steps as f64;
+                pts.push((a.0 + f * (b.0 - a.0), a.1 + f * (b.1 - a.1)));
+            }
+        }
+    };
+    for s in &p.series {
+        let n = s.x.len().min(s.y.len());
+        match &s.upper {
+            Some(up) => {
+                for i in 0..n.min(up.len()) {
+                    line(pixel(s.x[i], s.y[i]), pixel(s.x[i], up[i]));
+                    if i + 1 < n.min(up.len()) {
+                        line(pixel(s.x[i], s.y[i]), pixel(s.x[i + 1], s.y[i + 1]));
+                        line(pixel(s.x[i], up[i]), pixel(s.x[i + 1], up[i + 1]));
+                        // the inside: the middle of the band
+                        let mid = |a: f64, b: f64| if p.log_y { (a * b).sqrt() } else { 0.5 * (a + b) };
+                        line(
+                            pixel(s.x[i], mid(s.y[i], up[i])),
+                            pixel(s.x[i + 1], mid(s.y[i + 1], up[i + 1])),
+                        );
+                    }
+                }
+            }
+            None if s.markers => {
+                for i in 0..n {
+                    line(pixel(s.x[i], s.y[i]), pixel(s.x[i], s.y[i]));
+                }
+            }
+            None => {
+                for i in 0..n.saturating_sub(1) {
+                    line(pixel(s.x[i], s.y[i]), pixel(s.x[i + 1], s.y[i + 1]));
+                }
+            }
+        }
+    }
+    let (aw, ah) = (dim.0 as f64, dim.1 as f64);
+    // Candidate corners: 9 columns (right first) x rows every 8 px (top first).
+    let (free_w, free_h) = ((aw - w - 10.0).max(0.0), (ah - h - 10.0).max(0.0));
+    let rows = (free_h / 8.0).floor() as usize;
+    let mut best = (usize::MAX, SeriesLabelPosition::UpperRight);
+    for xi in (0..=8).rev() {
+        let x0 = 5.0 + free_w * xi as f64 / 8.0;
+        for yi in 0..=rows {
+            let y0 = 5.0 + 8.0 * yi as f64;
+            let covered = pts
+                .iter()
+                .filter(|(u, v)| *u >= x0 - 6.0 && *u <= x0 + w + 6.0 && *v >= y0 - 6.0 && *v <= y0 + h + 6.0)
+                .count();
+            if covered < best.0 {
+                best = (covered, SeriesLabelPosition::Coordinate(x0 as i32, y0 as i32));
+            }
+        }
+    }
+    best.1
+}
+
 fn draw_panel<DB: DrawingBackend>(
     p: &Panel,
     area: &DrawingArea<DB, plotters::coord::Shift>,
@@ -394,20 +479,42 @@ fn draw_panel<DB: DrawingBackend>(
                     }
                     continue;
                 } else if s.markers && s.cross {
-                    chart
+                    let d = chart
                         .draw_series(pts.iter().map(|pt| Cross::new(*pt, 7, c.stroke_width(3))))
-                        .map_err(|e| e.to_string())?
+                        .map_err(|e| e.to_string())?;
+                    if !s.label.is_empty() {
+                        any_label = true;
+                        d.label(s.label.clone()).legend(move |(x, y)| {
+                            Cross::new((x + 9, y), 6, c.stroke_width(3))
+                        });
+                    }
+                    continue;
                 } else if s.markers {
-                    chart
+                    let d = chart
                         .draw_series(pts.iter().map(|pt| Circle::new(*pt, 4, c.filled())))
-                        .map_err(|e| e.to_string())?
+                        .map_err(|e| e.to_string())?;
+                    if !s.label.is_empty() {
+                        any_label = true;
+                        d.label(s.label.clone())
+                            .legend(move |(x, y)| Circle::new((x + 9, y), 4, c.filled()));
+                    }
+                    continue;
                 } else if s.line_markers {
                     chart
                         .draw_series(pts.iter().map(|pt| Circle::new(*pt, 4, c.filled())))
                         .map_err(|e| e.to_string())?;
-                    chart
+                    let d = chart
                         .draw_series(LineSeries::new(pts, style))
-                        .map_err(|e| e.to_string())?
+                        .map_err(|e| e.to_string())?;
+                    if !s.label.is_empty() {
+                        any_label = true;
+                        d.label(s.label.clone()).legend(move |(x, y)| {
+                            EmptyElement::at((x, y))
+                                + PathElement::new(vec![(0, 0), (18, 0)], c.stroke_width(3))
+                                + Circle::new((9, 0), 4, c.filled())
+                        });
+                    }
+                    continue;
                 } else if s.dashed {
                     chart
                         .draw_series(DashedLineSeries::new(pts, 6, 4, style))
@@ -425,16 +532,33 @@ fn draw_panel<DB: DrawingBackend>(
                 }
             }
             if any_label {
+                let position = if p.legend_auto {
+                    let area = chart.plotting_area();
+                    let base = area.get_base_pixel();
+                    let dim = area.dim_in_pixel();
+                    let pixel = |x: f64, y: f64| -> Option<(f64, f64)> {
+                        let ok = x.is_finite()
+                            && y.is_finite()
+                            && (!p.log_x || x > 0.0)
+                            && (!p.log_y || y > 0.0);
+                        ok.then(|| {
+                            let (u, v) = chart.backend_coord(&(x, y));
+                            ((u - base.0) as f64, (v - base.1) as f64)
+                        })
+                    };
+                    legend_spot(p, dim, &pixel, |t| {
+                        area.estimate_text_size(t, &TextStyle::from(("sans-serif", 14).into_font()))
+                            .map_or((8 * t.len() as u32, 16), |d| d)
+                    })
+                } else {
+                    SeriesLabelPosition::UpperRight
+                };
                 chart
                     .configure_series_labels()
                     .background_style(WHITE.mix(0.85))
                     .border_style(BLACK)
                     .label_font(("sans-serif", 14))
-                    .position(if p.legend_middle {
-                        SeriesLabelPosition::MiddleRight
-                    } else {
-                        SeriesLabelPosition::UpperRight
-                    })
+                    .position(position)
                     .draw()
                     .map_err(|e| e.to_string())?;
             }
