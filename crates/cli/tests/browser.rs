@@ -75,13 +75,20 @@ struct Rendered {
 
 fn render(browser: &Path, html: &Path, screenshot: &Path, work: &Path) -> Rendered {
     let page = std::fs::read_to_string(html).expect("report.html");
-    assert!(!page.contains("<script"), "the report itself must need no JavaScript");
+    assert!(
+        !page.contains("<script"),
+        "the report itself must need no JavaScript"
+    );
     assert!(
         !page.contains("src=\"http") && !page.contains("href=\"http") && !page.contains("url(http"),
         "the report must load nothing from the network"
     );
     let checked = work.join("checked.html");
-    std::fs::write(&checked, page.replacen("<head>", &format!("<head>\n{CHECK_SCRIPT}"), 1)).unwrap();
+    std::fs::write(
+        &checked,
+        page.replacen("<head>", &format!("<head>\n{CHECK_SCRIPT}"), 1),
+    )
+    .unwrap();
     let url = format!("file://{}", checked.display());
     let common = [
         "--headless",
@@ -113,14 +120,21 @@ fn render(browser: &Path, html: &Path, screenshot: &Path, work: &Path) -> Render
         o
     };
     let dump = run(&["--dump-dom".to_string()], "profile-dom");
-    run(&[format!("--screenshot={}", screenshot.display())], "profile-shot");
+    run(
+        &[format!("--screenshot={}", screenshot.display())],
+        "profile-shot",
+    );
     let dom = String::from_utf8_lossy(&dump.stdout).into_owned();
     let start = dom
         .find("<pre id=\"haulsim-check\">")
         .expect("the check script ran (page loaded)");
     let rest = &dom[start + "<pre id=\"haulsim-check\">".len()..];
     let json = &rest[..rest.find("</pre>").unwrap()];
-    let json = json.replace("&quot;", "\"").replace("&amp;", "&").replace("&lt;", "<").replace("&gt;", ">");
+    let json = json
+        .replace("&quot;", "\"")
+        .replace("&amp;", "&")
+        .replace("&lt;", "<")
+        .replace("&gt;", ">");
     let v: serde_json::Value = serde_json::from_str(&json).expect("check JSON");
     Rendered {
         errors: v["errors"]
@@ -176,21 +190,33 @@ fn check_page(r: &Rendered, summary: &Path, must: &[&str]) {
     for f in &r.figures {
         let (w, h) = (f["width"].as_f64().unwrap(), f["height"].as_f64().unwrap());
         assert!(w > 0.0 && h > 0.0, "a figure without size: {f}");
-        assert!(f["natural"].as_f64().unwrap() != 0.0, "an image that did not load: {f}");
+        assert!(
+            f["natural"].as_f64().unwrap() != 0.0,
+            "an image that did not load: {f}"
+        );
     }
     let s: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(summary).unwrap()).unwrap();
     let marks = marked(&r.dom);
     for m in must {
-        assert!(marks.iter().any(|(k, _, _)| k == m), "the page does not show {m}");
+        assert!(
+            marks.iter().any(|(k, _, _)| k == m),
+            "the page does not show {m}"
+        );
     }
     for (key, value, text) in &marks {
         let want = lookup(&s, key).unwrap_or_else(|| panic!("{key} is not in summary.json"));
         let got: serde_json::Value = serde_json::from_str(value).unwrap();
-        assert_eq!(&got, want, "{key}: the page's value differs from summary.json");
+        assert_eq!(
+            &got, want,
+            "{key}: the page's value differs from summary.json"
+        );
         if let Some(x) = want.as_f64() {
             // Shown with 4 significant digits: within half a unit of the 4th digit.
-            let shown: f64 = text.trim().parse().unwrap_or_else(|_| panic!("{key}: \"{text}\" is not a number"));
+            let shown: f64 = text
+                .trim()
+                .parse()
+                .unwrap_or_else(|_| panic!("{key}: \"{text}\" is not a number"));
             assert!(
                 (shown - x).abs() <= 5e-4 * x.abs() + 1e-300,
                 "{key}: the page shows {text}, summary.json has {x}"
@@ -234,7 +260,10 @@ fn val_report_in_chromium() {
             "simulation.static_loads.FSA_N",
         ],
     );
-    assert!(std::fs::metadata(w.join("run.png")).unwrap().len() > 10_000, "screenshot");
+    assert!(
+        std::fs::metadata(w.join("run.png")).unwrap().len() > 10_000,
+        "screenshot"
+    );
     haulsim(
         &[
             "study",
@@ -251,6 +280,9 @@ fn val_report_in_chromium() {
     check_page(
         &r,
         &w.join("st/summary.json"),
-        &["study.cases.0.mean_log10_life", "study.trends.0.pearson_life"],
+        &[
+            "study.cases.0.mean_log10_life",
+            "study.trends.0.pearson_life",
+        ],
     );
 }

@@ -522,14 +522,27 @@ fn fatigue_rejects_mismatched_tables_without_partial_output() {
 fn val_study_reproduces_the_papers_trends_on_a_short_road() {
     let d = tempfile::tempdir().unwrap();
     // One seed: the paper's grid (the default [study]) on one realization, as the paper did.
-    write(d.path(), "s.toml", "[road]\nlength = 300.0\n[study]\nseeds = 1\n");
+    write(
+        d.path(),
+        "s.toml",
+        "[road]\nlength = 300.0\n[study]\nseeds = 1\n",
+    );
     let o = haulsim(&["study", "--config", "s.toml", "--out", "st"], d.path());
     assert!(o.status.success(), "{:?}", text(&o));
     let csv = std::fs::read_to_string(d.path().join("st/study.csv")).unwrap();
     let mut lines = csv.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let col = |name: &str| header.iter().position(|h| *h == name).unwrap_or_else(|| panic!("no column {name} in {header:?}"));
-    let (h_col, r_col, ref_col) = (col("road.bosses.height_m"), col("road.bosses.ratio"), col("reference"));
+    let col = |name: &str| {
+        header
+            .iter()
+            .position(|h| *h == name)
+            .unwrap_or_else(|| panic!("no column {name} in {header:?}"))
+    };
+    let (h_col, r_col, ref_col) = (
+        col("road.bosses.height_m"),
+        col("road.bosses.ratio"),
+        col("reference"),
+    );
     let (life_col, lift_col) = (col("weakest_life_km"), col("lift_off_events"));
     let rows: Vec<Vec<String>> = lines
         .map(|l| l.split(',').map(|s| s.to_string()).collect())
@@ -560,7 +573,14 @@ fn val_study_reproduces_the_papers_trends_on_a_short_road() {
         );
         assert!(life("0.04", r) < reference, "ratio {r}");
     }
-    for f in ["study.png", "study.svg", "study_summary.csv", "study_trends.csv", "summary.json", "report.html"] {
+    for f in [
+        "study.png",
+        "study.svg",
+        "study_summary.csv",
+        "study_trends.csv",
+        "summary.json",
+        "report.html",
+    ] {
         assert!(d.path().join("st").join(f).exists(), "{f}");
     }
 }

@@ -55,12 +55,21 @@ const FILES: [&str; 6] = [
 
 fn same_files(a: &Path, b: &Path) {
     for f in FILES {
-        let (x, y) = (std::fs::read(a.join(f)).unwrap(), std::fs::read(b.join(f)).unwrap());
-        assert!(x == y, "{f} differs between {} and {}", a.display(), b.display());
+        let (x, y) = (
+            std::fs::read(a.join(f)).unwrap(),
+            std::fs::read(b.join(f)).unwrap(),
+        );
+        assert!(
+            x == y,
+            "{f} differs between {} and {}",
+            a.display(),
+            b.display()
+        );
     }
     let study = |d: &Path| -> serde_json::Value {
         let v: serde_json::Value =
-            serde_json::from_str(&std::fs::read_to_string(d.join("summary.json")).unwrap()).unwrap();
+            serde_json::from_str(&std::fs::read_to_string(d.join("summary.json")).unwrap())
+                .unwrap();
         v["study"].clone()
     };
     assert_eq!(study(a), study(b), "summary.json's study");
@@ -84,13 +93,24 @@ fn regress_study_shards_merge_into_the_unsharded_files_byte_for_byte() {
     // 3 uneven shards (14 jobs: 4 + 5 + 5) on 2 threads, merged in another order.
     for i in 1..=3 {
         let o = haulsim_env(
-            &["study", "--config", "s.toml", "--shard", &format!("{i}/3"), "--out", &format!("sh{i}")],
+            &[
+                "study",
+                "--config",
+                "s.toml",
+                "--shard",
+                &format!("{i}/3"),
+                "--out",
+                &format!("sh{i}"),
+            ],
             w,
             &[("RAYON_NUM_THREADS", "2")],
         );
         ok(&o);
     }
-    ok(&haulsim(&["merge", "sh3", "sh1", "sh2", "--out", "merged"], w));
+    ok(&haulsim(
+        &["merge", "sh3", "sh1", "sh2", "--out", "merged"],
+        w,
+    ));
     same_files(&w.join("whole"), &w.join("merged"));
 
     // The Slurm script's two steps, run by hand (as an array task and as the merge job).
@@ -116,11 +136,31 @@ fn regress_study_shards_merge_into_the_unsharded_files_byte_for_byte() {
     same_files(&w.join("whole"), &w.join("slurm/study"));
 
     // Merging refuses a missing slice, a repeated slice and a shard of another scenario.
-    bad(&haulsim(&["merge", "sh1", "sh2", "--out", "m2"], w), &["missing shard", "3/3"]);
-    bad(&haulsim(&["merge", "sh1", "sh2", "sh2", "sh3", "--out", "m3"], w), &["sh2", "twice"]);
+    bad(
+        &haulsim(&["merge", "sh1", "sh2", "--out", "m2"], w),
+        &["missing shard", "3/3"],
+    );
+    bad(
+        &haulsim(&["merge", "sh1", "sh2", "sh2", "sh3", "--out", "m3"], w),
+        &["sh2", "twice"],
+    );
     write(w, "other.toml", &TINY.replace("seed = 11", "seed = 12"));
-    ok(&haulsim(&["study", "--config", "other.toml", "--shard", "2/3", "--out", "other2"], w));
-    bad(&haulsim(&["merge", "sh1", "other2", "sh3", "--out", "m4"], w), &["other2", "another scenario"]);
+    ok(&haulsim(
+        &[
+            "study",
+            "--config",
+            "other.toml",
+            "--shard",
+            "2/3",
+            "--out",
+            "other2",
+        ],
+        w,
+    ));
+    bad(
+        &haulsim(&["merge", "sh1", "other2", "sh3", "--out", "m4"], w),
+        &["other2", "another scenario"],
+    );
     for m in ["m2", "m3", "m4"] {
         assert!(!w.join(m).exists(), "{m}: nothing is merged");
     }
@@ -132,7 +172,17 @@ fn set_overrides_scenario_keys_and_study_seeds() {
     let w = d.path();
     write(w, "s.toml", TINY);
     ok(&haulsim(
-        &["study", "--config", "s.toml", "--set", "study.seeds=1", "--set", "road.seed=5", "--out", "a"],
+        &[
+            "study",
+            "--config",
+            "s.toml",
+            "--set",
+            "study.seeds=1",
+            "--set",
+            "road.seed=5",
+            "--out",
+            "a",
+        ],
         w,
     ));
     let csv = std::fs::read_to_string(w.join("a/study.csv")).unwrap();
@@ -148,13 +198,33 @@ fn bad_study_input_exits_2_naming_it() {
     let d = tempfile::tempdir().unwrap();
     let w = d.path();
     let cases = [
-        ("unknown.toml", "[study]\naxes = { \"road.bosses.hight\" = [0.04] }\n", vec!["study.axes", "road.bosses.hight"]),
-        ("type.toml", "[study]\naxes = { \"road.bosses.height\" = [\"high\"] }\n", vec!["study.axes", "road.bosses.height", "expected a number"]),
-        ("empty.toml", "[study]\naxes = { \"road.bosses.height\" = [] }\n", vec!["study.axes", "road.bosses.height", "empty"]),
+        (
+            "unknown.toml",
+            "[study]\naxes = { \"road.bosses.hight\" = [0.04] }\n",
+            vec!["study.axes", "road.bosses.hight"],
+        ),
+        (
+            "type.toml",
+            "[study]\naxes = { \"road.bosses.height\" = [\"high\"] }\n",
+            vec!["study.axes", "road.bosses.height", "expected a number"],
+        ),
+        (
+            "empty.toml",
+            "[study]\naxes = { \"road.bosses.height\" = [] }\n",
+            vec!["study.axes", "road.bosses.height", "empty"],
+        ),
         ("noaxes.toml", "[study]\naxes = {}\n", vec!["study.axes"]),
         ("seeds.toml", "[study]\nseeds = 0\n", vec!["study.seeds"]),
-        ("range.toml", "[study]\naxes = { \"road.bosses.height\" = [0.04, 7.0] }\n", vec!["road.bosses.height"]),
-        ("refkey.toml", "[study]\nreference = { \"road.nope\" = 1 }\n", vec!["study.reference", "road.nope"]),
+        (
+            "range.toml",
+            "[study]\naxes = { \"road.bosses.height\" = [0.04, 7.0] }\n",
+            vec!["road.bosses.height"],
+        ),
+        (
+            "refkey.toml",
+            "[study]\nreference = { \"road.nope\" = 1 }\n",
+            vec!["study.reference", "road.nope"],
+        ),
         ("extra.toml", "[study]\nsteps = 3\n", vec!["steps"]),
     ];
     for (name, text, names) in &cases {
@@ -164,11 +234,26 @@ fn bad_study_input_exits_2_naming_it() {
         assert!(!w.join("o").exists(), "{name}: no output");
     }
     for shard in ["3/2", "0/2", "1/0", "2", "a/b"] {
-        bad(&haulsim(&["study", "--shard", shard, "--out", "o"], w), &["--shard"]);
+        bad(
+            &haulsim(&["study", "--shard", shard, "--out", "o"], w),
+            &["--shard"],
+        );
     }
-    bad(&haulsim(&["run", "--set", "road.nope=1", "--out", "o"], w), &["--set", "road.nope"]);
-    bad(&haulsim(&["road", "--set", "road.length=long", "--out", "o"], w), &["--set", "road.length", "expected a number"]);
-    bad(&haulsim(&["study", "--set", "road.length", "--out", "o"], w), &["--set", "key=value"]);
-    bad(&haulsim(&["merge", "nowhere", "--out", "o"], w), &["nowhere"]);
+    bad(
+        &haulsim(&["run", "--set", "road.nope=1", "--out", "o"], w),
+        &["--set", "road.nope"],
+    );
+    bad(
+        &haulsim(&["road", "--set", "road.length=long", "--out", "o"], w),
+        &["--set", "road.length", "expected a number"],
+    );
+    bad(
+        &haulsim(&["study", "--set", "road.length", "--out", "o"], w),
+        &["--set", "key=value"],
+    );
+    bad(
+        &haulsim(&["merge", "nowhere", "--out", "o"], w),
+        &["nowhere"],
+    );
     assert!(!w.join("o").exists());
 }

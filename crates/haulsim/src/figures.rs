@@ -395,7 +395,11 @@ fn study_figure(r: &StudyResult, plan: &StudyPlan, caption: &str) -> Figure {
     let paper = plan.is_paper_grid();
     let grid: Vec<&crate::StudyCase> = plan.cases.iter().filter(|c| !c.reference).collect();
     let scale = |a: usize, v: f64| {
-        if plan.axes.get(a).map(String::as_str) == Some("road.bosses.ratio") { 100.0 * v } else { v }
+        if plan.axes.get(a).map(String::as_str) == Some("road.bosses.ratio") {
+            100.0 * v
+        } else {
+            v
+        }
     };
     let axis_label = |a: usize| match plan.axes.get(a).map(String::as_str) {
         Some("road.bosses.ratio") => "boss-length ratio road.bosses.ratio [%]".to_string(),
@@ -408,7 +412,10 @@ fn study_figure(r: &StudyResult, plan: &StudyPlan, caption: &str) -> Figure {
     let panel_of = |g: usize, x: usize, title: String| -> Panel {
         let mut groups: Vec<(String, Vec<&crate::StudyCase>)> = Vec::new();
         for c in &grid {
-            let key = c.axis_values.get(g).map_or(String::new(), |v| format!("{v}"));
+            let key = c
+                .axis_values
+                .get(g)
+                .map_or(String::new(), |v| format!("{v}"));
             match groups.iter_mut().find(|q| q.0 == key) {
                 Some(q) => q.1.push(c),
                 None => groups.push((key, vec![*c])),
@@ -420,15 +427,25 @@ fn study_figure(r: &StudyResult, plan: &StudyPlan, caption: &str) -> Figure {
             let pts: Vec<(f64, &crate::CaseSummary)> = members
                 .iter()
                 .enumerate()
-                .map(|(j, c)| (c.axis_number(x).map_or(j as f64, |v| scale(x, v)), &r.cases[c.index]))
+                .map(|(j, c)| {
+                    (
+                        c.axis_number(x).map_or(j as f64, |v| scale(x, v)),
+                        &r.cases[c.index],
+                    )
+                })
                 .collect();
             let xs: Vec<f64> = pts.iter().map(|p| p.0).collect();
             xs_all.extend(xs.iter().copied());
-            let name = plan.axes.get(g).map_or(String::new(), |k| match k.as_str() {
-                "road.bosses.height" => format!("H = {key} m"),
-                "road.bosses.ratio" => format!("ratio = {:.0} %", key.parse::<f64>().unwrap_or(0.0) * 100.0),
-                k => format!("{k} = {key}"),
-            });
+            let name = plan
+                .axes
+                .get(g)
+                .map_or(String::new(), |k| match k.as_str() {
+                    "road.bosses.height" => format!("H = {key} m"),
+                    "road.bosses.ratio" => {
+                        format!("ratio = {:.0} %", key.parse::<f64>().unwrap_or(0.0) * 100.0)
+                    }
+                    k => format!("{k} = {key}"),
+                });
             if r.seeds > 1 {
                 series.push(Series::band(
                     "",
@@ -486,7 +503,11 @@ fn study_figure(r: &StudyResult, plan: &StudyPlan, caption: &str) -> Figure {
         let mut p1 = panel_of(
             0,
             1,
-            format!("Life against {} (geometric mean over {n} seeds, 95 % band), one line per {}", axis_label(1), axis_label(0)),
+            format!(
+                "Life against {} (geometric mean over {n} seeds, 95 % band), one line per {}",
+                axis_label(1),
+                axis_label(0)
+            ),
         );
         if paper {
             p1.series.push(Series::crosses(
@@ -500,13 +521,19 @@ fn study_figure(r: &StudyResult, plan: &StudyPlan, caption: &str) -> Figure {
         panels.push(panel_of(
             1,
             0,
-            format!("Life against {} (geometric mean over {n} seeds, 95 % band)", axis_label(0)),
+            format!(
+                "Life against {} (geometric mean over {n} seeds, 95 % band)",
+                axis_label(0)
+            ),
         ));
     } else {
         panels.push(panel_of(
             usize::MAX,
             0,
-            format!("Life against {} (geometric mean over {n} seeds, 95 % band)", axis_label(0)),
+            format!(
+                "Life against {} (geometric mean over {n} seeds, 95 % band)",
+                axis_label(0)
+            ),
         ));
     }
     let mut f = Figure::new(caption, panels);

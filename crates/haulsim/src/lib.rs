@@ -112,9 +112,9 @@ pub use sink::{
     StatisticsSink,
 };
 pub use study_stage::{
-    CaseSummary, HeightFit, PAPER_CORRELATIONS, PAPER_POINTS_H012, PEAK_CHANNELS, Shard,
-    ShardInfo, StudyCase, StudyPlan, StudyResult, StudyRow, Trend, Verdict, axis_column,
-    merge_shards, parse_rows, rows_csv, rows_header, run_jobs, write_shard, write_study,
+    CaseSummary, HeightFit, PAPER_CORRELATIONS, PAPER_POINTS_H012, PEAK_CHANNELS, Shard, ShardInfo,
+    StudyCase, StudyPlan, StudyResult, StudyRow, Trend, Verdict, axis_column, merge_shards,
+    parse_rows, rows_csv, rows_header, run_jobs, write_shard, write_study,
 };
 pub use table_sink::{TableFileSink, io_error, read_table_file};
 pub use wheels::{WheelTable, wheel_schema};

@@ -6,7 +6,6 @@ use std::path::Path;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, OnceLock};
 
-
 use crate::error::{Error, Result};
 use crate::life::{DamageResult, FatigueSettings, LifeAccumulator, scenario_table};
 use crate::modes_stage::{ModesReport, modes_report};

@@ -336,7 +336,9 @@ fn legend_spot(
     let mut pts: Vec<(f64, f64)> = Vec::new();
     let mut line = |a: Option<(f64, f64)>, b: Option<(f64, f64)>| {
         if let (Some(a), Some(b)) = (a, b) {
-            let steps = ((b.0 - a.0).hypot(b.1 - a.1) / 4.0).ceil().clamp(1.0, 2000.0) as usize;
+            let steps = ((b.0 - a.0).hypot(b.1 - a.1) / 4.0)
+                .ceil()
+                .clamp(1.0, 2000.0) as usize;
             for k in 0..=steps {
                 let f = k as f64 / steps as f64;
                 pts.push((a.0 + f * (b.0 - a.0), a.1 + f * (b.1 - a.1)));
@@ -353,7 +355,13 @@ fn legend_spot(
                         line(pixel(s.x[i], s.y[i]), pixel(s.x[i + 1], s.y[i + 1]));
                         line(pixel(s.x[i], up[i]), pixel(s.x[i + 1], up[i + 1]));
                         // the inside: the middle of the band
-                        let mid = |a: f64, b: f64| if p.log_y { (a * b).sqrt() } else { 0.5 * (a + b) };
+                        let mid = |a: f64, b: f64| {
+                            if p.log_y {
+                                (a * b).sqrt()
+                            } else {
+                                0.5 * (a + b)
+                            }
+                        };
                         line(
                             pixel(s.x[i], mid(s.y[i], up[i])),
                             pixel(s.x[i + 1], mid(s.y[i + 1], up[i + 1])),
@@ -384,10 +392,15 @@ fn legend_spot(
             let y0 = 5.0 + 8.0 * yi as f64;
             let covered = pts
                 .iter()
-                .filter(|(u, v)| *u >= x0 - 6.0 && *u <= x0 + w + 6.0 && *v >= y0 - 6.0 && *v <= y0 + h + 6.0)
+                .filter(|(u, v)| {
+                    *u >= x0 - 6.0 && *u <= x0 + w + 6.0 && *v >= y0 - 6.0 && *v <= y0 + h + 6.0
+                })
                 .count();
             if covered < best.0 {
-                best = (covered, SeriesLabelPosition::Coordinate(x0 as i32, y0 as i32));
+                best = (
+                    covered,
+                    SeriesLabelPosition::Coordinate(x0 as i32, y0 as i32),
+                );
             }
         }
     }
@@ -484,9 +497,8 @@ fn draw_panel<DB: DrawingBackend>(
                         .map_err(|e| e.to_string())?;
                     if !s.label.is_empty() {
                         any_label = true;
-                        d.label(s.label.clone()).legend(move |(x, y)| {
-                            Cross::new((x + 9, y), 6, c.stroke_width(3))
-                        });
+                        d.label(s.label.clone())
+                            .legend(move |(x, y)| Cross::new((x + 9, y), 6, c.stroke_width(3)));
                     }
                     continue;
                 } else if s.markers {

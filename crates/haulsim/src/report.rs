@@ -110,7 +110,9 @@ impl Page {
 
     fn figure(&mut self, svg: &str, caption: &str) {
         // The SVG's own size is kept as its aspect; CSS scales it to the page width.
-        let svg = svg.trim_start_matches("<?xml version=\"1.0\" encoding=\"UTF-8\"?>").trim();
+        let svg = svg
+            .trim_start_matches("<?xml version=\"1.0\" encoding=\"UTF-8\"?>")
+            .trim();
         self.body.push_str(&format!(
             "<figure>{svg}<figcaption>{}</figcaption></figure>\n",
             esc(caption)
@@ -119,7 +121,9 @@ impl Page {
 
     fn provenance(&mut self) {
         self.h2("provenance", "Provenance");
-        let prov = lookup(&self.summary, "provenance").cloned().unwrap_or(Value::Null);
+        let prov = lookup(&self.summary, "provenance")
+            .cloned()
+            .unwrap_or(Value::Null);
         let cmd = prov["command_line"]
             .as_array()
             .map(|a| {
@@ -234,8 +238,14 @@ pub fn run_html(summary: &Summary, damage: &DamageResult, figures: &RunFigures) 
         vec!["RMS right [m]".into(), k(&pg, "road.rms_right_m")],
         vec!["RMS of the band [m]".into(), k(&pg, "road.rms_band_m")],
         vec!["bosses".into(), k(&pg, "road.boss_count")],
-        vec!["boss ratio target [-]".into(), k(&pg, "road.boss_ratio_target")],
-        vec!["boss ratio achieved [-]".into(), k(&pg, "road.boss_ratio_achieved")],
+        vec![
+            "boss ratio target [-]".into(),
+            k(&pg, "road.boss_ratio_target"),
+        ],
+        vec![
+            "boss ratio achieved [-]".into(),
+            k(&pg, "road.boss_ratio_achieved"),
+        ],
         vec!["distance driven [m]".into(), k(&pg, "road.distance_m")],
     ];
     pg.table(&["quantity", "value"], rows);
@@ -253,10 +263,18 @@ pub fn run_html(summary: &Summary, damage: &DamageResult, figures: &RunFigures) 
         })
         .collect();
     pg.table(
-        &["n from [cycles/m]", "to [cycles/m]", "coherence achieved", "target"],
+        &[
+            "n from [cycles/m]",
+            "to [cycles/m]",
+            "coherence achieved",
+            "target",
+        ],
         rows,
     );
-    pg.figure(&figures.road, "Road profiles, displacement PSD and coherence against their targets (road.png).");
+    pg.figure(
+        &figures.road,
+        "Road profiles, displacement PSD and coherence against their targets (road.png).",
+    );
 
     pg.h2("loads", "Static loads, dynamic RMS and peaks");
     let statics: Vec<String> = lookup(&pg.summary, "simulation.static_loads")
@@ -270,7 +288,12 @@ pub fn run_html(summary: &Summary, damage: &DamageResult, figures: &RunFigures) 
     pg.table(&["static load", "value [N]"], rows);
     let channels: Vec<String> = lookup(&pg.summary, "simulation.channels")
         .and_then(|v| v.as_object())
-        .map(|m| m.keys().filter(|c| c.ends_with("_N") || c.ends_with("_mps2")).cloned().collect())
+        .map(|m| {
+            m.keys()
+                .filter(|c| c.ends_with("_N") || c.ends_with("_mps2"))
+                .cloned()
+                .collect()
+        })
         .unwrap_or_default();
     let rows = channels
         .iter()
@@ -307,7 +330,14 @@ pub fn run_html(summary: &Summary, damage: &DamageResult, figures: &RunFigures) 
             })
             .collect();
         pg.table(
-            &["wheel", "airborne [s]", "airborne share [-]", "flights", "landings", "largest landing load [N]"],
+            &[
+                "wheel",
+                "airborne [s]",
+                "airborne share [-]",
+                "flights",
+                "landings",
+                "largest landing load [N]",
+            ],
             rows,
         );
     }
@@ -330,7 +360,15 @@ pub fn run_html(summary: &Summary, damage: &DamageResult, figures: &RunFigures) 
                 ]
             })
             .collect();
-        pg.table(&["wheel", "start [s]", "duration [s]", "lowest total load [N]"], rows);
+        pg.table(
+            &[
+                "wheel",
+                "start [s]",
+                "duration [s]",
+                "lowest total load [N]",
+            ],
+            rows,
+        );
     }
 
     pg.h2("psd", "Power spectral densities (the paper's Fig. 8)");
@@ -349,10 +387,23 @@ pub fn run_html(summary: &Summary, damage: &DamageResult, figures: &RunFigures) 
     }
     let mut rows = Vec::new();
     for reg in &regions {
-        for (i, l) in ranked.iter().filter(|l| &l.region == reg).take(3).enumerate() {
-            let overall = ranked.iter().position(|x| std::ptr::eq(*x, *l)).unwrap_or(0) + 1;
+        for (i, l) in ranked
+            .iter()
+            .filter(|l| &l.region == reg)
+            .take(3)
+            .enumerate()
+        {
+            let overall = ranked
+                .iter()
+                .position(|x| std::ptr::eq(*x, *l))
+                .unwrap_or(0)
+                + 1;
             rows.push(vec![
-                if i == 0 { format!("<b>{}</b>", esc(reg)) } else { String::new() },
+                if i == 0 {
+                    format!("<b>{}</b>", esc(reg))
+                } else {
+                    String::new()
+                },
                 overall.to_string(),
                 esc(&l.location),
                 fmt_num(l.life_km),
@@ -362,7 +413,14 @@ pub fn run_html(summary: &Summary, damage: &DamageResult, figures: &RunFigures) 
         }
     }
     pg.table(
-        &["region", "overall rank", "location", "life [km]", "damage [-]", "residue share [-]"],
+        &[
+            "region",
+            "overall rank",
+            "location",
+            "life [km]",
+            "damage [-]",
+            "residue share [-]",
+        ],
         rows,
     );
     pg.provenance();
@@ -371,7 +429,12 @@ pub fn run_html(summary: &Summary, damage: &DamageResult, figures: &RunFigures) 
 }
 
 /// `report.html` of `study` (and `merge`).
-pub fn study_html(summary: &Summary, plan: &StudyPlan, r: &StudyResult, svg: &str) -> Result<String> {
+pub fn study_html(
+    summary: &Summary,
+    plan: &StudyPlan,
+    r: &StudyResult,
+    svg: &str,
+) -> Result<String> {
     let value = serde_json::to_value(summary).map_err(|e| Error::internal_from("report", e))?;
     let mut pg = Page {
         summary: value,
@@ -441,7 +504,10 @@ pub fn study_html(summary: &Summary, plan: &StudyPlan, r: &StudyResult, svg: &st
     let head_ref: Vec<&str> = head.iter().map(String::as_str).collect();
     pg.table(&head_ref, rows);
     if !r.trends.is_empty() {
-        pg.h2("trends", "Correlation of life with the second axis (study_trends.csv)");
+        pg.h2(
+            "trends",
+            "Correlation of life with the second axis (study_trends.csv)",
+        );
         let rows = (0..r.trends.len())
             .map(|i| {
                 let p = format!("study.trends.{i}");
@@ -469,7 +535,15 @@ pub fn study_html(summary: &Summary, plan: &StudyPlan, r: &StudyResult, svg: &st
             })
             .collect();
         pg.table(
-            &["group", "r (life)", "95 % bootstrap", "r (log10 life)", "95 % bootstrap", "single seeds", "paper"],
+            &[
+                "group",
+                "r (life)",
+                "95 % bootstrap",
+                "r (log10 life)",
+                "95 % bootstrap",
+                "single seeds",
+                "paper",
+            ],
             rows,
         );
     }
@@ -488,7 +562,13 @@ pub fn study_html(summary: &Summary, plan: &StudyPlan, r: &StudyResult, svg: &st
             })
             .collect();
         pg.table(
-            &["at", "R² life = a + b ln H", "R² power law", "exponent", "R² log10 life = a + b H"],
+            &[
+                "at",
+                "R² life = a + b ln H",
+                "R² power law",
+                "exponent",
+                "R² log10 life = a + b H",
+            ],
             rows,
         );
     }

@@ -871,7 +871,11 @@ impl Scenario {
     /// `--set key=value` overrides (`sets`, checked by [`parse_set`]) to it. Without
     /// overrides this is [`Scenario::from_toml`]; with them, messages name the origin
     /// "`origin` with --set ...".
-    pub fn from_toml_with(text: &str, origin: &str, sets: &[(String, toml::Value)]) -> Result<Scenario> {
+    pub fn from_toml_with(
+        text: &str,
+        origin: &str,
+        sets: &[(String, toml::Value)],
+    ) -> Result<Scenario> {
         if sets.is_empty() {
             return Scenario::from_toml(text, origin);
         }
@@ -886,7 +890,10 @@ impl Scenario {
         let shown: Vec<String> = sets.iter().map(|(k, v)| format!("{k}={v}")).collect();
         let text = toml::to_string(&table)
             .map_err(|e| Error::internal(format!("cannot write the overridden scenario: {e}")))?;
-        Scenario::from_toml(&text, &format!("{origin} with --set {}", shown.join(" --set ")))
+        Scenario::from_toml(
+            &text,
+            &format!("{origin} with --set {}", shown.join(" --set ")),
+        )
     }
 }
 
@@ -1034,7 +1041,10 @@ fn type_name(v: &toml::Value) -> &'static str {
 /// Checks that `key` is a scenario key (every key of the resolved scenario except
 /// `[study]`'s) and that `value` has its type; an integer is taken for a number. Returns the
 /// value in the key's type, or the message of what is wrong.
-pub fn check_scenario_value(key: &str, value: toml::Value) -> std::result::Result<toml::Value, String> {
+pub fn check_scenario_value(
+    key: &str,
+    value: toml::Value,
+) -> std::result::Result<toml::Value, String> {
     let defaults = plain_defaults_table();
     let Some(expected) = get_dotted(defaults, key).filter(|v| !v.is_table()) else {
         let mut near: Vec<String> = Vec::new();
@@ -1050,7 +1060,10 @@ pub fn check_scenario_value(key: &str, value: toml::Value) -> std::result::Resul
         } else {
             format!(
                 "expected a dotted scenario key; did you mean {}?",
-                like.iter().map(|k| k.as_str()).collect::<Vec<_>>().join(", ")
+                like.iter()
+                    .map(|k| k.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", ")
             )
         };
         return Err(format!("unknown scenario key \"{key}\": {hint}"));
@@ -1096,8 +1109,8 @@ pub fn parse_set(arg: &str) -> Result<(String, toml::Value)> {
         Ok(mut t) => t.remove("v").unwrap_or(toml::Value::String(v.to_string())),
         Err(_) => toml::Value::String(v.to_string()),
     };
-    let value = check_scenario_value(&key, value)
-        .map_err(|m| Error::option(&format!("--set {key}"), m))?;
+    let value =
+        check_scenario_value(&key, value).map_err(|m| Error::option(&format!("--set {key}"), m))?;
     Ok((key, value))
 }
 
@@ -1128,7 +1141,10 @@ fn build_study(raw: RawStudy, ctx: &Ctx) -> Result<StudyParams> {
                 let toml::Value::Array(values) = v else {
                     return Err(ctx.err(
                         "study.axes",
-                        format!("axis \"{key}\": expected a list of values, got {}", type_name(&v)),
+                        format!(
+                            "axis \"{key}\": expected a list of values, got {}",
+                            type_name(&v)
+                        ),
                     ));
                 };
                 if values.is_empty() {
@@ -1138,19 +1154,27 @@ fn build_study(raw: RawStudy, ctx: &Ctx) -> Result<StudyParams> {
                     ));
                 }
                 if key.starts_with("study.") || key == "study" {
-                    return Err(ctx.err("study.axes", format!("axis \"{key}\": a study cannot vary [study]")));
+                    return Err(ctx.err(
+                        "study.axes",
+                        format!("axis \"{key}\": a study cannot vary [study]"),
+                    ));
                 }
                 let mut out = Vec::new();
                 for (i, x) in values.into_iter().enumerate() {
                     let x = check_scenario_value(&key, x).map_err(|m| {
-                        let mut e = ctx.err("study.axes", format!("axis \"{key}\", value {}: {m}", i + 1));
+                        let mut e = ctx.err(
+                            "study.axes",
+                            format!("axis \"{key}\", value {}: {m}", i + 1),
+                        );
                         if let Error::Config { key: k, .. } = &mut e {
                             *k = at.clone();
                         }
                         e
                     })?;
                     if out.contains(&x) {
-                        return Err(ctx.err("study.axes", format!("axis \"{key}\": value {x} repeated")));
+                        return Err(
+                            ctx.err("study.axes", format!("axis \"{key}\": value {x} repeated"))
+                        );
                     }
                     out.push(x);
                 }
@@ -1164,9 +1188,8 @@ fn build_study(raw: RawStudy, ctx: &Ctx) -> Result<StudyParams> {
         Some(t) => {
             let mut out = Vec::new();
             for (key, v) in t {
-                let v = check_scenario_value(&key, v).map_err(|m| {
-                    ctx.err("study.reference", format!("\"{key}\": {m}"))
-                })?;
+                let v = check_scenario_value(&key, v)
+                    .map_err(|m| ctx.err("study.reference", format!("\"{key}\": {m}")))?;
                 out.push((key, v));
             }
             out

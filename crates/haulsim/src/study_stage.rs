@@ -31,8 +31,12 @@ pub const PEAK_CHANNELS: [&str; 6] = ["FSA_N", "FSB_N", "FSC_N", "FSD_N", "FCH_N
 
 /// The paper's correlations of life with the boss-length ratio per boss height (its Fig. 9):
 /// (H [m], r).
-pub const PAPER_CORRELATIONS: [(f64, f64); 4] =
-    [(0.04, 0.9639), (0.08, 0.9776), (0.12, 0.9841), (0.15, 0.9859)];
+pub const PAPER_CORRELATIONS: [(f64, f64); 4] = [
+    (0.04, 0.9639),
+    (0.08, 0.9776),
+    (0.12, 0.9841),
+    (0.15, 0.9859),
+];
 
 /// The paper's reported lives for H = 0.12 m: (ratio [-], life [km]).
 pub const PAPER_POINTS_H012: [(f64, f64); 2] = [(0.06, 1.391e6), (0.24, 9.212e5)];
@@ -126,7 +130,11 @@ impl StudyPlan {
             let table = scn.resolved_table();
             case.axis_values = axes
                 .iter()
-                .map(|k| get_dotted(&table, k).cloned().unwrap_or(toml::Value::Float(f64::NAN)))
+                .map(|k| {
+                    get_dotted(&table, k)
+                        .cloned()
+                        .unwrap_or(toml::Value::Float(f64::NAN))
+                })
                 .collect();
             cases.push(case);
         }
@@ -160,7 +168,9 @@ impl StudyPlan {
 
     /// Whether the grid is the paper's: boss height, then boss-length ratio.
     pub fn is_paper_grid(&self) -> bool {
-        self.axes.len() == 2 && self.axes[0] == "road.bosses.height" && self.axes[1] == "road.bosses.ratio"
+        self.axes.len() == 2
+            && self.axes[0] == "road.bosses.height"
+            && self.axes[1] == "road.bosses.ratio"
     }
 }
 
@@ -199,10 +209,21 @@ pub struct Shard {
 impl std::str::FromStr for Shard {
     type Err = Error;
     fn from_str(s: &str) -> Result<Shard> {
-        let bad = |why: &str| Error::option("--shard", format!("expected i/n with 1 <= i <= n (e.g. 2/8), got \"{s}\": {why}"));
+        let bad = |why: &str| {
+            Error::option(
+                "--shard",
+                format!("expected i/n with 1 <= i <= n (e.g. 2/8), got \"{s}\": {why}"),
+            )
+        };
         let (i, n) = s.split_once('/').ok_or_else(|| bad("no '/'"))?;
-        let i: usize = i.trim().parse().map_err(|_| bad("i is not a whole number"))?;
-        let n: usize = n.trim().parse().map_err(|_| bad("n is not a whole number"))?;
+        let i: usize = i
+            .trim()
+            .parse()
+            .map_err(|_| bad("i is not a whole number"))?;
+        let n: usize = n
+            .trim()
+            .parse()
+            .map_err(|_| bad("n is not a whole number"))?;
         if n == 0 {
             return Err(bad("n must be at least 1"));
         }
@@ -281,7 +302,11 @@ impl StudyRow {
             min_tire_load_n: pass.min_total_tire_load_n(),
             peak_n: PEAK_CHANNELS
                 .iter()
-                .map(|c| pass.channels.get(c).map_or(f64::NAN, |s| s.min.abs().max(s.max.abs())))
+                .map(|c| {
+                    pass.channels
+                        .get(c)
+                        .map_or(f64::NAN, |s| s.min.abs().max(s.max.abs()))
+                })
                 .collect(),
         }
     }
@@ -304,7 +329,11 @@ pub fn run_jobs(
             let scn = plan.job_scenario(k)?;
             let budget = scn.budget(allow_large);
             let p = crate::Pipeline::new(scn)?.with_budget(budget);
-            let r = p.study_pass(k / plan.seeds, k % plan.seeds, &plan.cases[k / plan.seeds].label);
+            let r = p.study_pass(
+                k / plan.seeds,
+                k % plan.seeds,
+                &plan.cases[k / plan.seeds].label,
+            );
             progress.inc(1);
             r
         })
@@ -324,10 +353,9 @@ fn num(v: f64) -> String {
 
 fn unit_suffix(key: &str) -> String {
     match crate::plausibility::range_of(key).map(|r| r.unit) {
-        Some(u) if !u.is_empty() && u != "-" => format!(
-            "_{}",
-            u.replace('/', "p").replace(['^', ' ', '*'], "")
-        ),
+        Some(u) if !u.is_empty() && u != "-" => {
+            format!("_{}", u.replace('/', "p").replace(['^', ' ', '*'], ""))
+        }
         _ => String::new(),
     }
 }
@@ -339,7 +367,12 @@ pub fn axis_column(key: &str) -> String {
 
 /// The header of `study.csv`.
 pub fn rows_header(plan: &StudyPlan) -> String {
-    let mut h = vec!["case".to_string(), "reference".into(), "replicate".into(), "seed".into()];
+    let mut h = vec![
+        "case".to_string(),
+        "reference".into(),
+        "replicate".into(),
+        "seed".into(),
+    ];
     h.extend(plan.axes.iter().map(|k| csv_text(&axis_column(k))));
     h.extend(
         [
@@ -394,7 +427,10 @@ pub fn parse_rows(plan: &StudyPlan, path: &Path) -> Result<Vec<StudyRow>> {
     if format!("{header}\n") != rows_header(plan) {
         return Err(Error::input(
             path,
-            format!("the header does not match this scenario's study: expected {}", rows_header(plan).trim_end()),
+            format!(
+                "the header does not match this scenario's study: expected {}",
+                rows_header(plan).trim_end()
+            ),
         ));
     }
     let a = plan.axes.len();
@@ -406,7 +442,17 @@ pub fn parse_rows(plan: &StudyPlan, path: &Path) -> Result<Vec<StudyRow>> {
         let line = i + 2;
         let rec = rec.map_err(|e| Error::input_at(path, Some(line), None, e.to_string()))?;
         let field = |j: usize| rec.get(j).unwrap_or("");
-        let bad = |col: &str| Error::input_at(path, Some(line), Some(col), format!("cannot read the value \"{}\"", rec.iter().collect::<Vec<_>>().join(",")));
+        let bad = |col: &str| {
+            Error::input_at(
+                path,
+                Some(line),
+                Some(col),
+                format!(
+                    "cannot read the value \"{}\"",
+                    rec.iter().collect::<Vec<_>>().join(",")
+                ),
+            )
+        };
         let int = |j: usize, col: &str| field(j).parse::<u64>().map_err(|_| bad(col));
         let flt = |j: usize, col: &str| field(j).parse::<f64>().map_err(|_| bad(col));
         let o = 4 + a;
@@ -537,8 +583,15 @@ impl StudyResult {
     /// The statistics of `rows` (every job of `plan`, in job order).
     pub fn new(plan: &StudyPlan, rows: &[StudyRow]) -> StudyResult {
         let n = plan.seeds;
-        let per_case: Vec<&[StudyRow]> = (0..plan.cases.len()).map(|c| &rows[c * n..(c + 1) * n]).collect();
-        let logs = |c: usize| -> Vec<f64> { per_case[c].iter().map(|r| r.weakest_life_km.log10()).collect() };
+        let per_case: Vec<&[StudyRow]> = (0..plan.cases.len())
+            .map(|c| &rows[c * n..(c + 1) * n])
+            .collect();
+        let logs = |c: usize| -> Vec<f64> {
+            per_case[c]
+                .iter()
+                .map(|r| r.weakest_life_km.log10())
+                .collect()
+        };
         let cases: Vec<CaseSummary> = plan
             .cases
             .iter()
@@ -574,7 +627,12 @@ impl StudyResult {
                     geometric_mean_life_km: 10f64.powf(m),
                     weakest_region: best.0,
                     weakest_region_share: best.1 as f64 / n as f64,
-                    mean_lift_off_share: mean(&per_case[c.index].iter().map(|r| r.lift_off_share).collect::<Vec<_>>()),
+                    mean_lift_off_share: mean(
+                        &per_case[c.index]
+                            .iter()
+                            .map(|r| r.lift_off_share)
+                            .collect::<Vec<_>>(),
+                    ),
                 }
             })
             .collect();
@@ -583,15 +641,29 @@ impl StudyResult {
         let mut fits = Vec::new();
         let grid: Vec<&StudyCase> = plan.cases.iter().filter(|c| !c.reference).collect();
         let trend_axis = if plan.axes.len() >= 2 { 1 } else { 0 };
-        let numeric = |a: usize| grid.iter().all(|c| c.axis_number(a).is_some_and(f64::is_finite));
+        let numeric = |a: usize| {
+            grid.iter()
+                .all(|c| c.axis_number(a).is_some_and(f64::is_finite))
+        };
         if !plan.axes.is_empty() && numeric(trend_axis) {
             let groups = group_by(&grid, trend_axis, plan);
             for (gi, (label, members)) in groups.iter().enumerate() {
-                let x: Vec<f64> = members.iter().filter_map(|c| c.axis_number(trend_axis)).collect();
+                let x: Vec<f64> = members
+                    .iter()
+                    .filter_map(|c| c.axis_number(trend_axis))
+                    .collect();
                 if x.len() < 3 {
                     continue;
                 }
-                let life: Vec<Vec<f64>> = members.iter().map(|c| per_case[c.index].iter().map(|r| r.weakest_life_km).collect()).collect();
+                let life: Vec<Vec<f64>> = members
+                    .iter()
+                    .map(|c| {
+                        per_case[c.index]
+                            .iter()
+                            .map(|r| r.weakest_life_km)
+                            .collect()
+                    })
+                    .collect();
                 let log: Vec<Vec<f64>> = members.iter().map(|c| logs(c.index)).collect();
                 let seed = crate::scenario::splitmix64(plan.base.road.seed.wrapping_add(gi as u64));
                 let (r, lo, hi) = pearson_bootstrap(&x, &life, BOOTSTRAP_RESAMPLES, seed);
@@ -600,9 +672,16 @@ impl StudyResult {
                     .map(|j| pearson(&x, &life.iter().map(|v| v[j]).collect::<Vec<_>>()))
                     .filter(|v| v.is_finite())
                     .collect();
-                let group_value = if trend_axis == 1 { members[0].axis_number(0) } else { None };
+                let group_value = if trend_axis == 1 {
+                    members[0].axis_number(0)
+                } else {
+                    None
+                };
                 let paper_r = match (plan.is_paper_grid(), group_value) {
-                    (true, Some(h)) => PAPER_CORRELATIONS.iter().find(|p| (p.0 - h).abs() < 1e-12).map(|p| p.1),
+                    (true, Some(h)) => PAPER_CORRELATIONS
+                        .iter()
+                        .find(|p| (p.0 - h).abs() < 1e-12)
+                        .map(|p| p.1),
                     _ => None,
                 };
                 trends.push(Trend {
@@ -622,13 +701,21 @@ impl StudyResult {
             }
         }
         // Fits of life against the first axis, per value of the others.
-        if plan.axes.len() >= 2 && numeric(0) && grid.iter().all(|c| c.axis_number(0).is_some_and(|h| h > 0.0)) {
+        if plan.axes.len() >= 2
+            && numeric(0)
+            && grid
+                .iter()
+                .all(|c| c.axis_number(0).is_some_and(|h| h > 0.0))
+        {
             for (label, members) in group_by(&grid, 0, plan) {
                 let h: Vec<f64> = members.iter().filter_map(|c| c.axis_number(0)).collect();
                 if h.len() < 3 {
                     continue;
                 }
-                let ml: Vec<f64> = members.iter().map(|c| cases[c.index].mean_log10_life).collect();
+                let ml: Vec<f64> = members
+                    .iter()
+                    .map(|c| cases[c.index].mean_log10_life)
+                    .collect();
                 let gm: Vec<f64> = ml.iter().map(|m| 10f64.powf(*m)).collect();
                 let lh10: Vec<f64> = h.iter().map(|v| v.log10()).collect();
                 let lhe: Vec<f64> = h.iter().map(|v| v.ln()).collect();
@@ -720,7 +807,11 @@ impl StudyResult {
     }
 }
 
-fn group_by<'a>(grid: &[&'a StudyCase], skip: usize, plan: &StudyPlan) -> Vec<(String, Vec<&'a StudyCase>)> {
+fn group_by<'a>(
+    grid: &[&'a StudyCase],
+    skip: usize,
+    plan: &StudyPlan,
+) -> Vec<(String, Vec<&'a StudyCase>)> {
     let mut groups: Vec<(String, Vec<&StudyCase>)> = Vec::new();
     for c in grid {
         let label = plan
@@ -781,9 +872,18 @@ fn verdict(trends: &[Trend], fits: &[HeightFit], seeds: usize) -> Verdict {
             if linear { "HOLDS" } else { "DOES NOT HOLD" }
         ),
     );
-    let min_log = fits.iter().map(|f| f.logarithmic.r2).fold(f64::INFINITY, f64::min);
-    let min_pow = fits.iter().map(|f| f.power_law.r2).fold(f64::INFINITY, f64::min);
-    let min_exp = fits.iter().map(|f| f.exponential.r2).fold(f64::INFINITY, f64::min);
+    let min_log = fits
+        .iter()
+        .map(|f| f.logarithmic.r2)
+        .fold(f64::INFINITY, f64::min);
+    let min_pow = fits
+        .iter()
+        .map(|f| f.power_law.r2)
+        .fold(f64::INFINITY, f64::min);
+    let min_exp = fits
+        .iter()
+        .map(|f| f.exponential.r2)
+        .fold(f64::INFINITY, f64::min);
     let logarithmic = !fits.is_empty() && min_log >= 0.95;
     lines.push(format!(
         "claim 2, life logarithmic in H (life = a + b ln H): {}: R^2 >= {min_log:.4} over the ratios (criterion R^2 >= 0.95); power law log10 life = a + b log10 H: R^2 >= {min_pow:.4}; exponential log10 life = a + b H: R^2 >= {min_exp:.4}",
@@ -815,7 +915,11 @@ impl std::fmt::Display for StudyResult {
             "case", "mean", "95 % CI", "median", "life [km]", "weakest region (share)"
         )?;
         for c in &self.cases {
-            let label = if c.reference { format!("reference: {}", c.label) } else { c.label.clone() };
+            let label = if c.reference {
+                format!("reference: {}", c.label)
+            } else {
+                c.label.clone()
+            };
             writeln!(
                 f,
                 "{:<52} {:>9.4} {:>9.4}..{:<9.4} {:>9.4} {:>11.4e}  {} ({:.0} %)",
@@ -830,7 +934,12 @@ impl std::fmt::Display for StudyResult {
             )?;
         }
         if !self.trends.is_empty() {
-            writeln!(f, "correlation of life with {} (bootstrap over seeds, {} resamples):", self.axes.get(1).unwrap_or(&self.axes[0]), self.bootstrap_resamples)?;
+            writeln!(
+                f,
+                "correlation of life with {} (bootstrap over seeds, {} resamples):",
+                self.axes.get(1).unwrap_or(&self.axes[0]),
+                self.bootstrap_resamples
+            )?;
             for t in &self.trends {
                 writeln!(
                     f,
@@ -842,7 +951,8 @@ impl std::fmt::Display for StudyResult {
                     t.pearson_log_life,
                     t.pearson_log_life_ci95.0,
                     t.pearson_log_life_ci95.1,
-                    t.paper_r.map_or(String::new(), |p| format!(", paper {p:.4}"))
+                    t.paper_r
+                        .map_or(String::new(), |p| format!(", paper {p:.4}"))
                 )?;
             }
         }
@@ -891,19 +1001,30 @@ pub struct ShardData {
 /// naming the directory (nothing is merged).
 pub fn merge_shards(dirs: &[PathBuf]) -> Result<(StudyPlan, Vec<StudyRow>)> {
     if dirs.is_empty() {
-        return Err(Error::option("merge", "expected at least one shard directory"));
+        return Err(Error::option(
+            "merge",
+            "expected at least one shard directory",
+        ));
     }
     let mut plan: Option<StudyPlan> = None;
     let mut shards: Vec<ShardData> = Vec::new();
     for d in dirs {
         let info_path = d.join("shard.json");
-        let text = crate::input::read_text(&info_path, 1 << 20, "shard.json of a `study --shard` directory", "")?;
+        let text = crate::input::read_text(
+            &info_path,
+            1 << 20,
+            "shard.json of a `study --shard` directory",
+            "",
+        )?;
         let info: ShardInfo = serde_json::from_str(&text)
             .map_err(|e| Error::input(&info_path, format!("not a shard description: {e}")))?;
         let scn_path = d.join("scenario.toml");
         let scn = Scenario::from_file(&scn_path)?;
         if scn.content_hash() != info.scenario_sha256 {
-            return Err(Error::input(&scn_path, "does not match the scenario_sha256 of shard.json beside it"));
+            return Err(Error::input(
+                &scn_path,
+                "does not match the scenario_sha256 of shard.json beside it",
+            ));
         }
         if let Some(first) = shards.first() {
             if info.scenario_sha256 != first.info.scenario_sha256 {
@@ -917,10 +1038,18 @@ pub fn merge_shards(dirs: &[PathBuf]) -> Result<(StudyPlan, Vec<StudyRow>)> {
                     ),
                 ));
             }
-            if info.shard.count != first.info.shard.count || info.total_jobs != first.info.total_jobs {
+            if info.shard.count != first.info.shard.count
+                || info.total_jobs != first.info.total_jobs
+            {
                 return Err(Error::input(
                     &info_path,
-                    format!("shard {}/{} does not belong to the {} shards of {}", info.shard.index, info.shard.count, first.info.shard.count, first.dir.display()),
+                    format!(
+                        "shard {}/{} does not belong to the {} shards of {}",
+                        info.shard.index,
+                        info.shard.count,
+                        first.info.shard.count,
+                        first.dir.display()
+                    ),
                 ));
             }
         }
@@ -928,25 +1057,50 @@ pub fn merge_shards(dirs: &[PathBuf]) -> Result<(StudyPlan, Vec<StudyRow>)> {
             plan = Some(StudyPlan::new(&scn)?);
         }
         let p = plan.as_ref().ok_or_else(|| Error::internal("no plan"))?;
-        if p.jobs() != info.total_jobs || info.shard.range(info.total_jobs) != (info.jobs.0..info.jobs.1) {
-            return Err(Error::input(&info_path, "its job range does not match its scenario's study"));
-        }
-        if let Some(dup) = shards.iter().find(|s| s.info.shard.index == info.shard.index) {
+        if p.jobs() != info.total_jobs
+            || info.shard.range(info.total_jobs) != (info.jobs.0..info.jobs.1)
+        {
             return Err(Error::input(
                 &info_path,
-                format!("shard {}/{} is given twice (also {})", info.shard.index, info.shard.count, dup.dir.display()),
+                "its job range does not match its scenario's study",
+            ));
+        }
+        if let Some(dup) = shards
+            .iter()
+            .find(|s| s.info.shard.index == info.shard.index)
+        {
+            return Err(Error::input(
+                &info_path,
+                format!(
+                    "shard {}/{} is given twice (also {})",
+                    info.shard.index,
+                    info.shard.count,
+                    dup.dir.display()
+                ),
             ));
         }
         let rows = parse_rows(p, &d.join("study.csv"))?;
-        let want: Vec<(usize, usize)> = (info.jobs.0..info.jobs.1).map(|k| (k / p.seeds, k % p.seeds)).collect();
+        let want: Vec<(usize, usize)> = (info.jobs.0..info.jobs.1)
+            .map(|k| (k / p.seeds, k % p.seeds))
+            .collect();
         let got: Vec<(usize, usize)> = rows.iter().map(|r| (r.case, r.replicate)).collect();
         if want != got {
             return Err(Error::input(
                 d.join("study.csv"),
-                format!("expected the rows of jobs {}..{} ({} rows), found {} rows that do not match", info.jobs.0, info.jobs.1, want.len(), rows.len()),
+                format!(
+                    "expected the rows of jobs {}..{} ({} rows), found {} rows that do not match",
+                    info.jobs.0,
+                    info.jobs.1,
+                    want.len(),
+                    rows.len()
+                ),
             ));
         }
-        shards.push(ShardData { dir: d.clone(), info, rows });
+        shards.push(ShardData {
+            dir: d.clone(),
+            info,
+            rows,
+        });
     }
     let plan = plan.ok_or_else(|| Error::internal("no plan"))?;
     let n = shards[0].info.shard.count;
@@ -957,7 +1111,10 @@ pub fn merge_shards(dirs: &[PathBuf]) -> Result<(StudyPlan, Vec<StudyRow>)> {
     if !missing.is_empty() {
         return Err(Error::input(
             &shards[0].dir,
-            format!("missing shard(s) {}: a merge needs all {n} slices", missing.join(", ")),
+            format!(
+                "missing shard(s) {}: a merge needs all {n} slices",
+                missing.join(", ")
+            ),
         ));
     }
     shards.sort_by_key(|s| s.info.shard.index);
@@ -986,8 +1143,8 @@ pub fn write_shard(
         scenario_sha256: plan.base.content_hash(),
         haulsim_version: crate::provenance::VERSION.to_string(),
     };
-    let text = serde_json::to_string_pretty(&info)
-        .map_err(|e| Error::internal_from("shard.json", e))?;
+    let text =
+        serde_json::to_string_pretty(&info).map_err(|e| Error::internal_from("shard.json", e))?;
     out.write("shard.json", (text + "\n").as_bytes())
 }
 

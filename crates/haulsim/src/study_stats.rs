@@ -248,7 +248,12 @@ pub const BOOTSTRAP_RESAMPLES: usize = 2000;
 /// replacement (index = next value of [`SplitMix`] from `seed`, modulo the replicate count)
 /// and applies the same indices to every case, since replicate j of every case drives the
 /// same random road. Returns (r, low, high); resamples with an undefined r are left out.
-pub fn pearson_bootstrap(x: &[f64], y: &[Vec<f64>], resamples: usize, seed: u64) -> (f64, f64, f64) {
+pub fn pearson_bootstrap(
+    x: &[f64],
+    y: &[Vec<f64>],
+    resamples: usize,
+    seed: u64,
+) -> (f64, f64, f64) {
     let means: Vec<f64> = y.iter().map(|v| mean(v)).collect();
     let r = pearson(x, &means);
     let n = y.iter().map(|v| v.len()).min().unwrap_or(0);

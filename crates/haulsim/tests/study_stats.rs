@@ -4,7 +4,10 @@ use haulsim::study_stats::*;
 use serde_json::Value;
 
 fn golden() -> Value {
-    let p = concat!(env!("CARGO_MANIFEST_DIR"), "/../../reference/scipy_study/golden.json");
+    let p = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../reference/scipy_study/golden.json"
+    );
     serde_json::from_str(&std::fs::read_to_string(p).expect("golden.json")).expect("json")
 }
 
@@ -32,13 +35,23 @@ fn val_study_statistics_match_scipy() {
     let g = golden();
     for t in g["t"].as_array().unwrap() {
         let (df, p) = (f(&t["df"]), f(&t["p"]));
-        close(t_quantile(p, df), f(&t["ppf"]), 1e-10, &format!("t.ppf({p}, {df})"));
+        close(
+            t_quantile(p, df),
+            f(&t["ppf"]),
+            1e-10,
+            &format!("t.ppf({p}, {df})"),
+        );
     }
     for t in g["t_cdf"].as_array().unwrap() {
         close(t_cdf(f(&t["t"]), f(&t["df"])), f(&t["cdf"]), 1e-10, "t.cdf");
     }
     for b in g["betainc"].as_array().unwrap() {
-        close(inc_beta(f(&b["a"]), f(&b["b"]), f(&b["x"])), f(&b["value"]), 1e-10, "betainc");
+        close(
+            inc_beta(f(&b["a"]), f(&b["b"]), f(&b["x"])),
+            f(&b["value"]),
+            1e-10,
+            "betainc",
+        );
     }
     for s in g["samples"].as_array().unwrap() {
         let v = floats(&s["values"]);
