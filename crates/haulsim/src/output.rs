@@ -42,7 +42,7 @@ const OLD_PREFIX: &str = ".haulsim-old-";
 
 /// File names haulsim writes (a directory holding only these is a haulsim result, also
 /// from versions without a manifest).
-const KNOWN_FILES: [&str; 22] = [
+const KNOWN_FILES: [&str; 21] = [
     "scenario.toml",
     "road.csv",
     "wheel_inputs.csv",
@@ -59,7 +59,6 @@ const KNOWN_FILES: [&str; 22] = [
     "study.svg",
     "study_summary.csv",
     "study_trends.csv",
-    "study.parquet",
     "shard.json",
     "report.html",
     MANIFEST,

@@ -631,6 +631,7 @@ mod tests {
                     Series::line("a", x.clone(), y.clone(), 0),
                     Series::reference("b", x, y, 1),
                 ],
+                legend_auto: true,
             }],
         );
         f.save(&p).unwrap();

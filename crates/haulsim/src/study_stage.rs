@@ -911,8 +911,8 @@ impl std::fmt::Display for StudyResult {
         )?;
         writeln!(
             f,
-            "{:<52} {:>9} {:>19} {:>9} {:>11}  {}",
-            "case", "mean", "95 % CI", "median", "life [km]", "weakest region (share)"
+            "{:<52} {:>9} {:>19} {:>9} {:>11}  weakest region (share)",
+            "case", "mean", "95 % CI", "median", "life [km]"
         )?;
         for c in &self.cases {
             let label = if c.reference {

@@ -147,7 +147,7 @@ pub fn t_cdf(t: f64, df: f64) -> f64 {
 /// Quantile of Student's t distribution (`p` in (0, 1)), by bisection on [`t_cdf`] to
 /// machine precision.
 pub fn t_quantile(p: f64, df: f64) -> f64 {
-    if !(p > 0.0 && p < 1.0) || !(df > 0.0) {
+    if !(p > 0.0 && p < 1.0 && df > 0.0) {
         return f64::NAN;
     }
     if p < 0.5 {
