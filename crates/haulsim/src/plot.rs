@@ -37,6 +37,12 @@ pub struct Series {
     pub dashed: bool,
     /// Draw markers instead of a line.
     pub markers: bool,
+    /// Draw markers on the line too.
+    pub line_markers: bool,
+    /// Markers as crosses (else filled circles).
+    pub cross: bool,
+    /// A band: filled between `y` (lower) and these upper values, no line.
+    pub upper: Option<Vec<f64>>,
 }
 
 impl Series {
@@ -49,6 +55,45 @@ impl Series {
             color,
             dashed: false,
             markers: false,
+            line_markers: false,
+            cross: false,
+            upper: None,
+        }
+    }
+
+    /// A line with a marker at every point.
+    pub fn line_with_markers(
+        label: impl Into<String>,
+        x: Vec<f64>,
+        y: Vec<f64>,
+        color: usize,
+    ) -> Series {
+        Series {
+            line_markers: true,
+            ..Series::line(label, x, y, color)
+        }
+    }
+
+    /// A translucent band between `lower` and `upper`.
+    pub fn band(
+        label: impl Into<String>,
+        x: Vec<f64>,
+        lower: Vec<f64>,
+        upper: Vec<f64>,
+        color: usize,
+    ) -> Series {
+        Series {
+            upper: Some(upper),
+            ..Series::line(label, x, lower, color)
+        }
+    }
+
+    /// Cross markers (for points from a publication).
+    pub fn crosses(label: impl Into<String>, x: Vec<f64>, y: Vec<f64>, color: usize) -> Series {
+        Series {
+            markers: true,
+            cross: true,
+            ..Series::line(label, x, y, color)
         }
     }
 
@@ -84,6 +129,8 @@ pub struct Panel {
     pub log_y: bool,
     /// The series.
     pub series: Vec<Series>,
+    /// Legend where it covers the fewest drawn points (else the upper right).
+    pub legend_auto: bool,
 }
 
 /// A figure: panels laid out in `columns` columns.
@@ -129,15 +176,36 @@ impl Figure {
         }
     }
 
-    /// Renders the figure as a PNG file.
-    pub fn save(&self, path: &Path) -> Result<()> {
-        register_font();
+    fn size(&self) -> (u32, u32) {
         let cols = self.columns.max(1);
         let rows = self.panels.len().div_ceil(cols).max(1);
-        let w = self.panel_width * cols as u32;
-        let h = self.panel_height * rows as u32 + 40;
-        let root = BitMapBackend::new(path, (w, h)).into_drawing_area();
-        let e = |e: String| Error::internal(format!("plot {}: {e}", path.display()));
+        (
+            self.panel_width * cols as u32,
+            self.panel_height * rows as u32 + 40,
+        )
+    }
+
+    /// Renders the figure as SVG text (line plots stay sharp when zoomed).
+    pub fn to_svg(&self) -> Result<String> {
+        register_font();
+        let mut text = String::new();
+        {
+            let root = SVGBackend::with_string(&mut text, self.size()).into_drawing_area();
+            self.draw(&root, "SVG")?;
+            root.present()
+                .map_err(|x| Error::internal(format!("plot SVG: {x}")))?;
+        }
+        Ok(text)
+    }
+
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, plotters::coord::Shift>,
+        what: &str,
+    ) -> Result<()> {
+        let cols = self.columns.max(1);
+        let rows = self.panels.len().div_ceil(cols).max(1);
+        let e = |e: String| Error::internal(format!("plot {what}: {e}"));
         root.fill(&WHITE).map_err(|x| e(x.to_string()))?;
         let (top, body) = root.split_vertically(40);
         top.draw(&Text::new(
@@ -150,6 +218,14 @@ impl Figure {
         for (panel, area) in self.panels.iter().zip(areas.iter()) {
             draw_panel(panel, area, self.panel_width).map_err(e)?;
         }
+        Ok(())
+    }
+
+    /// Renders the figure as a PNG file.
+    pub fn save(&self, path: &Path) -> Result<()> {
+        register_font();
+        let root = BitMapBackend::new(path, self.size()).into_drawing_area();
+        self.draw(&root, &path.display().to_string())?;
         root.present()
             .map_err(|x| Error::write(path, std::io::Error::other(x.to_string())))?;
         Ok(())
@@ -172,7 +248,9 @@ fn finite_range(vals: impl Iterator<Item = f64>, log: bool) -> Option<(f64, f64)
         if hi / lo < 1.0001 {
             return Some((lo / 2.0, hi * 2.0));
         }
-        return Some((lo, hi));
+        // 4 % of the decades on either side, so that no line lies on the frame.
+        let pad = (hi / lo).powf(0.04);
+        return Some((lo / pad, hi * pad));
     }
     if hi - lo <= f64::EPSILON * hi.abs().max(1.0) {
         let d = if hi == 0.0 { 1.0 } else { hi.abs() * 0.1 };
@@ -231,6 +309,104 @@ fn tick(v: f64, log: bool) -> String {
     s.to_string()
 }
 
+/// Where the legend of `p` covers the fewest drawn points: of a grid of positions in the
+/// plotting area (`dim` pixels; `pixel` maps data to area pixels), the first with the fewest
+/// points of the lines (sampled every few pixels) and of the bands (their edges and inside)
+/// under the legend's box, whose size comes from the labels' text sizes (`text`).
+fn legend_spot(
+    p: &Panel,
+    dim: (u32, u32),
+    pixel: &dyn Fn(f64, f64) -> Option<(f64, f64)>,
+    text: impl Fn(&str) -> (u32, u32),
+) -> SeriesLabelPosition {
+    let labels: Vec<&str> = p
+        .series
+        .iter()
+        .filter(|s| !s.label.is_empty())
+        .map(|s| s.label.as_str())
+        .collect();
+    let (mut w, mut h) = (0u32, 0u32);
+    for l in &labels {
+        let (tw, th) = text(l);
+        w = w.max(tw);
+        h += th.max(14) + 4;
+    }
+    // plotters' legend: 30 px for the symbol and 10 px of margin on every side.
+    let (w, h) = (w as f64 + 50.0, h as f64 + 20.0);
+    let mut pts: Vec<(f64, f64)> = Vec::new();
+    let mut line = |a: Option<(f64, f64)>, b: Option<(f64, f64)>| {
+        if let (Some(a), Some(b)) = (a, b) {
+            let steps = ((b.0 - a.0).hypot(b.1 - a.1) / 4.0)
+                .ceil()
+                .clamp(1.0, 2000.0) as usize;
+            for k in 0..=steps {
+                let f = k as f64 / steps as f64;
+                pts.push((a.0 + f * (b.0 - a.0), a.1 + f * (b.1 - a.1)));
+            }
+        }
+    };
+    for s in &p.series {
+        let n = s.x.len().min(s.y.len());
+        match &s.upper {
+            Some(up) => {
+                for i in 0..n.min(up.len()) {
+                    line(pixel(s.x[i], s.y[i]), pixel(s.x[i], up[i]));
+                    if i + 1 < n.min(up.len()) {
+                        line(pixel(s.x[i], s.y[i]), pixel(s.x[i + 1], s.y[i + 1]));
+                        line(pixel(s.x[i], up[i]), pixel(s.x[i + 1], up[i + 1]));
+                        // the inside: the middle of the band
+                        let mid = |a: f64, b: f64| {
+                            if p.log_y {
+                                (a * b).sqrt()
+                            } else {
+                                0.5 * (a + b)
+                            }
+                        };
+                        line(
+                            pixel(s.x[i], mid(s.y[i], up[i])),
+                            pixel(s.x[i + 1], mid(s.y[i + 1], up[i + 1])),
+                        );
+                    }
+                }
+            }
+            None if s.markers => {
+                for i in 0..n {
+                    line(pixel(s.x[i], s.y[i]), pixel(s.x[i], s.y[i]));
+                }
+            }
+            None => {
+                for i in 0..n.saturating_sub(1) {
+                    line(pixel(s.x[i], s.y[i]), pixel(s.x[i + 1], s.y[i + 1]));
+                }
+            }
+        }
+    }
+    let (aw, ah) = (dim.0 as f64, dim.1 as f64);
+    // Candidate corners: 9 columns (right first) x rows every 8 px (top first).
+    let (free_w, free_h) = ((aw - w - 10.0).max(0.0), (ah - h - 10.0).max(0.0));
+    let rows = (free_h / 8.0).floor() as usize;
+    let mut best = (usize::MAX, SeriesLabelPosition::UpperRight);
+    for xi in (0..=8).rev() {
+        let x0 = 5.0 + free_w * xi as f64 / 8.0;
+        for yi in 0..=rows {
+            let y0 = 5.0 + 8.0 * yi as f64;
+            let covered = pts
+                .iter()
+                .filter(|(u, v)| {
+                    *u >= x0 - 6.0 && *u <= x0 + w + 6.0 && *v >= y0 - 6.0 && *v <= y0 + h + 6.0
+                })
+                .count();
+            if covered < best.0 {
+                best = (
+                    covered,
+                    SeriesLabelPosition::Coordinate(x0 as i32, y0 as i32),
+                );
+            }
+        }
+    }
+    best.1
+}
+
 fn draw_panel<DB: DrawingBackend>(
     p: &Panel,
     area: &DrawingArea<DB, plotters::coord::Shift>,
@@ -238,8 +414,15 @@ fn draw_panel<DB: DrawingBackend>(
 ) -> std::result::Result<(), String> {
     let xr = finite_range(p.series.iter().flat_map(|s| s.x.iter().copied()), p.log_x)
         .unwrap_or((1.0, 10.0));
-    let yr = finite_range(p.series.iter().flat_map(|s| s.y.iter().copied()), p.log_y)
-        .unwrap_or((1.0, 10.0));
+    let yr = finite_range(
+        p.series.iter().flat_map(|s| {
+            s.y.iter()
+                .copied()
+                .chain(s.upper.iter().flat_map(|u| u.iter().copied()))
+        }),
+        p.log_y,
+    )
+    .unwrap_or((1.0, 10.0));
     let mut b = ChartBuilder::on(area);
     b.caption(&p.title, ("sans-serif", 17))
         .margin(8)
@@ -279,10 +462,71 @@ fn draw_panel<DB: DrawingBackend>(
                 } else {
                     c.stroke_width(2)
                 };
-                let drawn = if s.markers {
+                let drawn = if let Some(upper) = &s.upper {
+                    let mut poly: Vec<(f64, f64)> = Vec::new();
+                    let ok = |x: f64, y: f64| {
+                        x.is_finite()
+                            && y.is_finite()
+                            && (!p.log_x || x > 0.0)
+                            && (!p.log_y || y > 0.0)
+                    };
+                    for (i, (x, y)) in s.x.iter().zip(&s.y).enumerate() {
+                        if ok(*x, *y) && upper.get(i).is_some_and(|u| ok(*x, *u)) {
+                            poly.push((*x, *y));
+                        }
+                    }
+                    for (i, (x, y)) in s.x.iter().zip(&s.y).enumerate().rev() {
+                        if ok(*x, *y) && upper.get(i).is_some_and(|u| ok(*x, *u)) {
+                            poly.push((*x, upper[i]));
+                        }
+                    }
+                    let fill = c.mix(0.18).filled();
+                    let d = chart
+                        .draw_series(std::iter::once(Polygon::new(poly, fill)))
+                        .map_err(|e| e.to_string())?;
+                    if !s.label.is_empty() {
+                        any_label = true;
+                        d.label(s.label.clone()).legend(move |(x, y)| {
+                            Rectangle::new([(x, y - 5), (x + 18, y + 5)], c.mix(0.3).filled())
+                        });
+                    }
+                    continue;
+                } else if s.markers && s.cross {
+                    let d = chart
+                        .draw_series(pts.iter().map(|pt| Cross::new(*pt, 7, c.stroke_width(3))))
+                        .map_err(|e| e.to_string())?;
+                    if !s.label.is_empty() {
+                        any_label = true;
+                        d.label(s.label.clone())
+                            .legend(move |(x, y)| Cross::new((x + 9, y), 6, c.stroke_width(3)));
+                    }
+                    continue;
+                } else if s.markers {
+                    let d = chart
+                        .draw_series(pts.iter().map(|pt| Circle::new(*pt, 4, c.filled())))
+                        .map_err(|e| e.to_string())?;
+                    if !s.label.is_empty() {
+                        any_label = true;
+                        d.label(s.label.clone())
+                            .legend(move |(x, y)| Circle::new((x + 9, y), 4, c.filled()));
+                    }
+                    continue;
+                } else if s.line_markers {
                     chart
                         .draw_series(pts.iter().map(|pt| Circle::new(*pt, 4, c.filled())))
-                        .map_err(|e| e.to_string())?
+                        .map_err(|e| e.to_string())?;
+                    let d = chart
+                        .draw_series(LineSeries::new(pts, style))
+                        .map_err(|e| e.to_string())?;
+                    if !s.label.is_empty() {
+                        any_label = true;
+                        d.label(s.label.clone()).legend(move |(x, y)| {
+                            EmptyElement::at((x, y))
+                                + PathElement::new(vec![(0, 0), (18, 0)], c.stroke_width(3))
+                                + Circle::new((9, 0), 4, c.filled())
+                        });
+                    }
+                    continue;
                 } else if s.dashed {
                     chart
                         .draw_series(DashedLineSeries::new(pts, 6, 4, style))
@@ -300,12 +544,33 @@ fn draw_panel<DB: DrawingBackend>(
                 }
             }
             if any_label {
+                let position = if p.legend_auto {
+                    let area = chart.plotting_area();
+                    let base = area.get_base_pixel();
+                    let dim = area.dim_in_pixel();
+                    let pixel = |x: f64, y: f64| -> Option<(f64, f64)> {
+                        let ok = x.is_finite()
+                            && y.is_finite()
+                            && (!p.log_x || x > 0.0)
+                            && (!p.log_y || y > 0.0);
+                        ok.then(|| {
+                            let (u, v) = chart.backend_coord(&(x, y));
+                            ((u - base.0) as f64, (v - base.1) as f64)
+                        })
+                    };
+                    legend_spot(p, dim, &pixel, |t| {
+                        area.estimate_text_size(t, &TextStyle::from(("sans-serif", 14).into_font()))
+                            .map_or((8 * t.len() as u32, 16), |d| d)
+                    })
+                } else {
+                    SeriesLabelPosition::UpperRight
+                };
                 chart
                     .configure_series_labels()
                     .background_style(WHITE.mix(0.85))
                     .border_style(BLACK)
                     .label_font(("sans-serif", 14))
-                    .position(SeriesLabelPosition::UpperRight)
+                    .position(position)
                     .draw()
                     .map_err(|e| e.to_string())?;
             }
@@ -366,6 +631,7 @@ mod tests {
                     Series::line("a", x.clone(), y.clone(), 0),
                     Series::reference("b", x, y, 1),
                 ],
+                legend_auto: true,
             }],
         );
         f.save(&p).unwrap();
