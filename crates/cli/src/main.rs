@@ -10,8 +10,8 @@ use std::sync::Mutex;
 
 use clap::{Parser, Subcommand};
 use haulsim::{
-    CsvSink, Error, FileFormat, LoadsPlot, OutputDir, Pipeline, Progress, Provenance, RecordSink,
-    RunSinks, Scenario, SelectColumns, Summary, WheelInput, WheelTable,
+    Error, FileFormat, LoadsPlot, OutputDir, Pipeline, Progress, Provenance, RecordSink, RunSinks,
+    Scenario, SelectColumns, Summary, WheelInput, WheelTable,
 };
 use indicatif::{ProgressBar, ProgressStyle};
 
@@ -30,11 +30,53 @@ struct Cli {
     allow_large: bool,
 }
 
+/// Overrides of the scenario's `[output]` keys for the commands that write time histories.
+#[derive(clap::Args, Debug, Default)]
+struct OutputFlags {
+    /// Format of the loads time history, overriding `[output] time_histories`: csv (loads.csv), parquet (loads.parquet), rpc3 (loads.rsp, 16-bit) or none (lives, statistics and PSDs need no stored history).
+    #[arg(long, value_name = "FMT")]
+    time_histories: Option<String>,
+    /// Format of the road grid and the wheel inputs, overriding `[output] road_files`: csv, parquet, rpc3 (wheel_inputs.rsp; the grid as road.parquet) or none.
+    #[arg(long, value_name = "FMT")]
+    road_files: Option<String>,
+    /// Loads channels to write, comma-separated, overriding `[output] channels` (t_s is always first), e.g. --channels FSA_N,FSB_N,FCH_N.
+    #[arg(long, value_name = "A,B,...", value_delimiter = ',')]
+    channels: Option<Vec<String>>,
+}
+
+impl OutputFlags {
+    /// The scenario with the flags applied; a bad value is an input error naming the flag.
+    fn apply(&self, mut scn: Scenario) -> Result<Scenario, Error> {
+        let format = |flag: &str, v: &str| {
+            FileFormat::from_name(v).ok_or_else(|| {
+                Error::option(
+                    flag,
+                    format!(
+                        "unknown format \"{v}\", expected one of {}",
+                        FileFormat::names().join(", ")
+                    ),
+                )
+            })
+        };
+        if let Some(v) = &self.time_histories {
+            scn.output.time_histories = format("--time-histories", v)?;
+        }
+        if let Some(v) = &self.road_files {
+            scn.output.road_files = format("--road-files", v)?;
+        }
+        if let Some(list) = &self.channels {
+            scn.output.channels = haulsim::OutputParams::channel_list(list)
+                .map_err(|m| Error::option("--channels", m))?;
+        }
+        Ok(scn)
+    }
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// Print the full default scenario (TOML), with a comment and unit on every key.
     Config,
-    /// Generate the road: road.csv, wheel_inputs.csv, road.png and a check against the targets.
+    /// Generate the road: road.csv, wheel_inputs.csv (or .parquet/.rsp by [output] road_files), road.png and a check against the targets.
     Road {
         /// Scenario file (TOML); the embedded default when absent.
         #[arg(long)]
@@ -42,6 +84,8 @@ enum Command {
         /// Output directory (replaced as a whole when the command succeeds).
         #[arg(long, default_value = "haulsim-out")]
         out: PathBuf,
+        #[command(flatten)]
+        output: OutputFlags,
     },
     /// Natural frequencies, damping ratios and dominant DOFs of the truck.
     Modes {
@@ -52,12 +96,12 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// Drive the truck over the scenario's road (or given wheel inputs): loads.csv, summary.json, loads.png.
+    /// Drive the truck over the scenario's road (or given wheel inputs): loads.csv (or .parquet/.rsp), summary.json, loads.png.
     Simulate {
         /// Scenario file (TOML).
         #[arg(long)]
         config: Option<PathBuf>,
-        /// Wheel-input CSV (t_s, q1_m..q6_m, optional dq1_mps..dq6_mps) instead of the road.
+        /// Wheel inputs (t_s, q1_m..q6_m, optional dq1_mps..dq6_mps) instead of the road: .csv, .parquet or .rsp (RPC-III).
         #[arg(long)]
         wheel_inputs: Option<PathBuf>,
         /// Output directory (replaced as a whole when the command succeeds).
@@ -66,6 +110,8 @@ enum Command {
         /// Compute the summary only; do not write the time history.
         #[arg(long)]
         stats_only: bool,
+        #[command(flatten)]
+        output: OutputFlags,
     },
     /// PSDs of Fd1, front axle and balance-shaft seat accelerations: class B road vs the long-waved road (the paper's Fig. 8).
     Psd {
@@ -100,9 +146,9 @@ enum Command {
         #[arg(long, default_value_t = 5.0)]
         slope: f64,
     },
-    /// Damage and life in km at frame locations from a loads.csv.
+    /// Damage and life in km at frame locations from a loads file (.csv, .parquet or .rsp).
     Fatigue {
-        /// Loads CSV written by `simulate` or `run`.
+        /// Loads written by `simulate` or `run`: .csv, .parquet or .rsp (RPC-III).
         #[arg(long)]
         loads: PathBuf,
         /// Location table CSV (default: the scenario's, else the built-in side-rail table).
@@ -132,6 +178,8 @@ enum Command {
         /// Output directory (replaced as a whole when the command succeeds).
         #[arg(long, default_value = "haulsim-out")]
         out: PathBuf,
+        #[command(flatten)]
+        output: OutputFlags,
     },
 }
 
@@ -210,12 +258,16 @@ fn command_line() -> Vec<String> {
     std::env::args().collect()
 }
 
-/// A CSV sink for `name` in the staging directory when `format` asks for one.
-fn csv_for(out: &OutputDir, name: &str, format: FileFormat) -> Result<Option<CsvSink>, Error> {
-    match format {
-        FileFormat::Csv => Ok(Some(CsvSink::create(&out.path(&format!("{name}.csv")))?)),
-        _ => Ok(None),
-    }
+/// The sink of the time history `name` in the staging directory in `format` (`name.csv`,
+/// `name.parquet`, `name.rsp`), `None` for "none"; binary files carry the scenario's
+/// provenance in their metadata.
+fn sink_for(
+    out: &OutputDir,
+    scn: &Scenario,
+    name: &str,
+    format: FileFormat,
+) -> Result<Option<Box<dyn RecordSink>>, Error> {
+    haulsim::format_sink(&out.path(name), format, haulsim::file_metadata(scn, name))
 }
 
 fn caption(cmd: &str, scn: &Scenario) -> String {
@@ -235,16 +287,20 @@ fn run(cli: Cli) -> Result<(), Error> {
         Command::Config => {
             say(haulsim::scenario::DEFAULT_SCENARIO_TOML);
         }
-        Command::Road { config, out } => {
-            let scn = load_scenario(config.as_deref())?;
+        Command::Road {
+            config,
+            out,
+            output,
+        } => {
+            let scn = output.apply(load_scenario(config.as_deref())?)?;
             let p = pipeline(scn, allow_large)?;
             let scn = p.scenario();
             let out = OutputDir::create(&out, "road")?;
-            let mut grid = csv_for(&out, "road", scn.output.road_files)?;
-            let mut wheels = csv_for(&out, "wheel_inputs", scn.output.road_files)?;
+            let mut grid = sink_for(&out, scn, "road", scn.output.grid_format())?;
+            let mut wheels = sink_for(&out, scn, "wheel_inputs", scn.output.road_files)?;
             let report = p.road_stage(
-                grid.as_mut().map(|s| s as &mut dyn RecordSink),
-                wheels.as_mut().map(|s| s as &mut dyn RecordSink),
+                grid.as_deref_mut().map(|s| s as &mut dyn RecordSink),
+                wheels.as_deref_mut().map(|s| s as &mut dyn RecordSink),
                 &bars,
             )?;
             haulsim::road_png(
@@ -274,8 +330,9 @@ fn run(cli: Cli) -> Result<(), Error> {
             wheel_inputs,
             out,
             stats_only,
+            output,
         } => {
-            let scn = load_scenario(config.as_deref())?;
+            let scn = output.apply(load_scenario(config.as_deref())?)?;
             let p = pipeline(scn, allow_large)?;
             let scn = p.scenario();
             let table = wheel_inputs.as_deref().map(WheelTable::read).transpose()?;
@@ -288,9 +345,9 @@ fn run(cli: Cli) -> Result<(), Error> {
             } else {
                 scn.output.time_histories
             };
-            let mut csv = csv_for(&out, "loads", format)?;
-            let mut select = csv
-                .as_mut()
+            let mut file = sink_for(&out, scn, "loads", format)?;
+            let mut select = file
+                .as_deref_mut()
                 .map(|c| SelectColumns::new(c, scn.output.channels.clone()));
             let mut plot = LoadsPlot::new(&out.path("loads.png"), caption("simulate", scn));
             let mut sinks: Vec<&mut dyn RecordSink> = Vec::new();
@@ -321,6 +378,9 @@ fn run(cli: Cli) -> Result<(), Error> {
             let out = OutputDir::create(&out, "psd")?;
             let r = p.psd(&bars)?;
             out.write("psd.csv", r.to_csv().as_bytes())?;
+            if scn.output.time_histories == FileFormat::Parquet {
+                haulsim::write_table_file(&out.path("psd.parquet"), &r.to_table()?)?;
+            }
             haulsim::psd_png(
                 &r,
                 25.0f64.min(scn.run.sample_rate / 2.0),
@@ -426,15 +486,19 @@ fn run(cli: Cli) -> Result<(), Error> {
             say(&format!("{s}\n"));
             print_files(&files);
         }
-        Command::Run { config, out } => {
-            let scn = load_scenario(config.as_deref())?;
+        Command::Run {
+            config,
+            out,
+            output,
+        } => {
+            let scn = output.apply(load_scenario(config.as_deref())?)?;
             let p = pipeline(scn, allow_large)?;
             let scn = p.scenario();
             p.check_work(haulsim::plausibility::Stage::Run)?;
             let est = p.output_estimate();
             if est.total() > 1_000_000_000 {
                 bars.warn(&format!(
-                    "this run will write about {:.1} GB of time histories ({:.1} GB loads, {:.1} GB road and wheel inputs); the lives do not need them: set [output] time_histories = \"none\" and road_files = \"none\", or list fewer output.channels",
+                    "this run will write about {:.1} GB of time histories ({:.1} GB loads, {:.1} GB road and wheel inputs); the lives do not need them: set [output] time_histories = \"none\" and road_files = \"none\" (or pass --time-histories none --road-files none), write Parquet or RPC-III instead of CSV (\"parquet\", \"rpc3\"), or list fewer output.channels (--channels FSA_N,FSB_N,...)",
                     est.total() as f64 / 1e9,
                     est.loads_bytes as f64 / 1e9,
                     est.road_bytes as f64 / 1e9
@@ -442,17 +506,17 @@ fn run(cli: Cli) -> Result<(), Error> {
             }
             let out = OutputDir::create(&out, "run")?;
             out.write("scenario.toml", scn.resolved_toml().as_bytes())?;
-            let mut loads = csv_for(&out, "loads", scn.output.time_histories)?;
+            let mut loads = sink_for(&out, scn, "loads", scn.output.time_histories)?;
             let mut select = loads
-                .as_mut()
+                .as_deref_mut()
                 .map(|c| SelectColumns::new(c, scn.output.channels.clone()));
-            let mut grid = csv_for(&out, "road", scn.output.road_files)?;
-            let mut wheels = csv_for(&out, "wheel_inputs", scn.output.road_files)?;
+            let mut grid = sink_for(&out, scn, "road", scn.output.grid_format())?;
+            let mut wheels = sink_for(&out, scn, "wheel_inputs", scn.output.road_files)?;
             let mut plot = LoadsPlot::new(&out.path("loads.png"), caption("run", scn));
             let mut sinks = RunSinks {
                 loads: vec![&mut plot],
-                wheel_inputs: wheels.as_mut().map(|s| s as &mut dyn RecordSink),
-                road: grid.as_mut().map(|s| s as &mut dyn RecordSink),
+                wheel_inputs: wheels.as_deref_mut().map(|s| s as &mut dyn RecordSink),
+                road: grid.as_deref_mut().map(|s| s as &mut dyn RecordSink),
             };
             if let Some(s) = select.as_mut() {
                 sinks.loads.push(s);
@@ -465,6 +529,9 @@ fn run(cli: Cli) -> Result<(), Error> {
                 &caption("road", scn),
             )?;
             out.write("psd.csv", r.psd.to_csv().as_bytes())?;
+            if scn.output.time_histories == FileFormat::Parquet {
+                haulsim::write_table_file(&out.path("psd.parquet"), &r.psd.to_table()?)?;
+            }
             haulsim::psd_png(
                 &r.psd,
                 25.0f64.min(scn.run.sample_rate / 2.0),

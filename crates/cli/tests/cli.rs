@@ -1109,3 +1109,147 @@ fn measured_profile_road_runs_and_bad_profile_exits_2() {
     );
     assert!(!d.path().join("bad").join("loads.csv").exists());
 }
+
+/// `--time-histories` / `--road-files` write Parquet and RPC-III; `fatigue --loads` and
+/// `simulate --wheel-inputs` read them; the lives from the Parquet loads equal the streamed
+/// ones (1e-9 relative); bad files exit 2 naming the file and leave no output directory.
+#[test]
+fn parquet_and_rpc3_outputs_round_trip_through_fatigue_and_simulate() {
+    let d = tempfile::tempdir().unwrap();
+    write(d.path(), "s.toml", SHORT);
+    let o = haulsim(
+        &[
+            "run",
+            "--config",
+            "s.toml",
+            "--out",
+            "pq",
+            "--time-histories",
+            "parquet",
+            "--road-files",
+            "parquet",
+        ],
+        d.path(),
+    );
+    assert!(o.status.success(), "{:?}", text(&o));
+    for f in [
+        "loads.parquet",
+        "road.parquet",
+        "wheel_inputs.parquet",
+        "psd.parquet",
+        "psd.csv",
+        "damage.csv",
+    ] {
+        assert!(d.path().join("pq").join(f).exists(), "{f} missing");
+    }
+    for f in ["loads.csv", "road.csv", "wheel_inputs.csv"] {
+        assert!(!d.path().join("pq").join(f).exists(), "{f} written");
+    }
+    let o = haulsim(
+        &[
+            "fatigue",
+            "--loads",
+            "pq/loads.parquet",
+            "--config",
+            "s.toml",
+            "--out",
+            "f",
+        ],
+        d.path(),
+    );
+    assert!(o.status.success(), "{:?}", text(&o));
+    let (a, f) = (
+        damage_column(&d.path().join("pq/damage.csv")),
+        damage_column(&d.path().join("f/damage.csv")),
+    );
+    assert_eq!(a.len(), f.len());
+    for (x, y) in a.iter().zip(&f) {
+        assert!((x - y).abs() <= 1e-9 * x.abs(), "{x} vs {y}");
+    }
+    let o = haulsim(
+        &[
+            "simulate",
+            "--config",
+            "s.toml",
+            "--wheel-inputs",
+            "pq/wheel_inputs.parquet",
+            "--out",
+            "w",
+        ],
+        d.path(),
+    );
+    assert!(o.status.success(), "{:?}", text(&o));
+    // RPC-III, with a channel selection
+    let o = haulsim(
+        &[
+            "run",
+            "--config",
+            "s.toml",
+            "--out",
+            "rsp",
+            "--time-histories",
+            "rpc3",
+            "--road-files",
+            "rpc3",
+            "--channels",
+            "FSA_N,FSB_N,FSC_N,FSD_N,FCH_N,FDH_N",
+        ],
+        d.path(),
+    );
+    assert!(o.status.success(), "{:?}", text(&o));
+    for f in ["loads.rsp", "wheel_inputs.rsp", "road.parquet"] {
+        assert!(d.path().join("rsp").join(f).exists(), "{f} missing");
+    }
+    for (args, out) in [
+        (
+            vec!["fatigue", "--loads", "rsp/loads.rsp", "--config", "s.toml"],
+            "g",
+        ),
+        (
+            vec![
+                "simulate",
+                "--config",
+                "s.toml",
+                "--wheel-inputs",
+                "rsp/wheel_inputs.rsp",
+            ],
+            "h",
+        ),
+    ] {
+        let mut args = args.clone();
+        args.extend(["--out", out]);
+        let o = haulsim(&args, d.path());
+        assert!(o.status.success(), "{args:?}: {:?}", text(&o));
+    }
+    // bad values and bad files: exit 2, nothing written
+    let o = haulsim(
+        &["run", "--config", "s.toml", "--out", "x", "--time-histories", "xlsx"],
+        d.path(),
+    );
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o).1.contains("--time-histories"), "{:?}", text(&o));
+    let o = haulsim(
+        &["run", "--config", "s.toml", "--out", "x", "--channels", "FSX_N"],
+        d.path(),
+    );
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o).1.contains("--channels"), "{:?}", text(&o));
+    let bytes = std::fs::read(d.path().join("pq/loads.parquet")).unwrap();
+    std::fs::write(d.path().join("cut.parquet"), &bytes[..bytes.len() / 2]).unwrap();
+    let bytes = std::fs::read(d.path().join("rsp/wheel_inputs.rsp")).unwrap();
+    std::fs::write(d.path().join("cut.rsp"), &bytes[..bytes.len() - 4096]).unwrap();
+    for args in [
+        vec!["fatigue", "--loads", "cut.parquet", "--config", "s.toml"],
+        vec!["simulate", "--config", "s.toml", "--wheel-inputs", "cut.rsp"],
+        vec!["fatigue", "--loads", "pq/wheel_inputs.parquet", "--config", "s.toml"],
+    ] {
+        let mut args = args.clone();
+        args.extend(["--out", "x"]);
+        let o = haulsim(&args, d.path());
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {:?}", text(&o));
+        let file = args[2].rsplit('/').next().unwrap().to_string();
+        let file = if args[0] == "simulate" { args[4] } else { &file };
+        assert!(text(&o).1.contains(file), "{args:?}: {:?}", text(&o));
+        assert!(!d.path().join("x").exists(), "{args:?}: output written");
+    }
+}

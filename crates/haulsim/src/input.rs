@@ -114,6 +114,115 @@ pub(crate) fn read_csv_checked(
     read_csv_checked_from(open_input(path)?, path, wanted, Header::Present, checks)
 }
 
+/// Whether `path` names a binary table file (`.parquet`, `.pq`, `.rsp`, `.rpc`, `.tim`),
+/// read through `haulsim-io`; anything else is read as CSV.
+pub(crate) fn is_binary_table(path: &Path) -> bool {
+    matches!(
+        haulsim_io::TableFormat::from_path(path),
+        Ok(haulsim_io::TableFormat::Parquet | haulsim_io::TableFormat::Rpc3)
+    )
+}
+
+/// Reads the named columns (all when `None`) of a table file: CSV as
+/// [`read_csv_checked`], Parquet and RPC-III through [`stream_binary_table`].
+pub(crate) fn read_table_checked(
+    path: &Path,
+    wanted: Option<&[&str]>,
+    checks: TableChecks,
+) -> Result<CsvTable> {
+    if !is_binary_table(path) {
+        return read_csv_checked(path, wanted, checks);
+    }
+    let mut headers = Vec::new();
+    let mut columns: Vec<Vec<f64>> = Vec::new();
+    stream_binary_table(path, wanted, checks, |names, _, cols| {
+        if headers.is_empty() {
+            headers = names.to_vec();
+            columns = vec![Vec::new(); cols.len()];
+        }
+        for (c, v) in columns.iter_mut().zip(cols) {
+            c.extend_from_slice(v);
+        }
+        Ok(())
+    })?;
+    Ok(CsvTable {
+        headers,
+        columns,
+        has_header: true,
+        lines: Vec::new(),
+    })
+}
+
+/// Streams the named columns (all when `None`) of a Parquet or RPC-III file through
+/// `haulsim-io`, one chunk (at most 65,536 rows) at a time, with the checks of the CSV
+/// reader: the columns present, every value finite and in the range of its column, the
+/// time column strictly increasing and uniform (relative tolerance 1e-6), at least two
+/// rows. `f` gets the picked names, the index of the chunk's first row and its columns.
+/// The rows of a binary file are data rows, not lines: the errors carry no line, their
+/// message names the data row. Memory: one chunk, whatever the length of the file.
+pub(crate) fn stream_binary_table(
+    path: &Path,
+    wanted: Option<&[&str]>,
+    checks: TableChecks,
+    mut f: impl FnMut(&[String], u64, &[&[f64]]) -> Result<()>,
+) -> Result<u64> {
+    open_input(path)?;
+    let io = |e: haulsim_io::IoError| match e {
+        haulsim_io::IoError::MissingColumn {
+            path,
+            column,
+            available,
+        } => missing_column(&path, &column, &available),
+        other => crate::table_sink::io_error(other),
+    };
+    let mut src = haulsim_io::open_table(path).map_err(io)?;
+    let names = src.schema().names().to_vec();
+    let pick: Vec<usize> = match wanted {
+        None => (0..names.len()).collect(),
+        Some(w) => w
+            .iter()
+            .map(|n| {
+                src.schema()
+                    .index(n)
+                    .ok_or_else(|| missing_column(path, n, &names))
+            })
+            .collect::<Result<_>>()?,
+    };
+    let picked: Vec<String> = pick.iter().map(|&i| names[i].clone()).collect();
+    let validation = haulsim_io::Validation {
+        required: Vec::new(),
+        time: checks.time.map(|t| haulsim_io::TimeAxis {
+            column: t.to_string(),
+            rel_tol: 1e-6,
+        }),
+        min_rows: 2,
+    };
+    let mut validator = haulsim_io::Validator::new(src.schema(), &validation, path).map_err(io)?;
+    let mut start = 0u64;
+    while let Some(ch) = src.next_chunk().map_err(io)? {
+        validator.check(&ch, None).map_err(io)?;
+        if let Some(kind) = checks.kind {
+            for &i in &pick {
+                for (r, &v) in ch.column(i).iter().enumerate() {
+                    if let Err(m) = crate::plausibility::check_column_value(kind, &names[i], v) {
+                        return Err(Error::input_at(
+                            path,
+                            None,
+                            Some(&quote(&names[i])),
+                            format!("data row {}: {m}", start + r as u64 + 1),
+                        ));
+                    }
+                }
+            }
+        }
+        let cols: Vec<&[f64]> = pick.iter().map(|&i| ch.column(i)).collect();
+        f(&picked, start, &cols)?;
+        start += ch.rows() as u64;
+    }
+    validator.finish().map_err(io)?;
+    Ok(start)
+}
+
 /// Reads a numeric CSV whose header may be absent.
 pub(crate) fn read_csv_header(path: &Path, header: Header) -> Result<CsvTable> {
     read_csv_from(open_input(path)?, path, None, header)

@@ -49,6 +49,7 @@
 #![warn(missing_docs)]
 
 pub use fatigue;
+pub use haulsim_io;
 pub use road;
 pub use signal;
 pub use vehicle;
@@ -107,5 +108,8 @@ pub use sink::{
     StatisticsSink,
 };
 pub use study_stage::{HEIGHTS, RATIOS, StudyCase, StudyTable};
-pub use table_sink::{TableFileSink, io_error, read_table_file};
+pub use table_sink::{
+    COLUMNS_KEY, TableFileSink, file_metadata, format_sink, io_error, read_table_file,
+    write_table_file,
+};
 pub use wheels::{WheelTable, wheel_schema};

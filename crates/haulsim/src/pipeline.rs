@@ -131,7 +131,7 @@ impl Pipeline {
         let source = match &scenario.road_profile {
             None => RoadSource::Random(scenario.road),
             Some(spec) => RoadSource::Profile(ProfileRoad::new(
-                Arc::new(read_profile(spec)?),
+                Arc::new(read_profile(spec, scenario.vehicle.track)?),
                 scenario.road,
                 spec.superimpose_random,
             )),
@@ -249,26 +249,31 @@ impl Pipeline {
     }
 
     /// Expected sizes of the time-history files of [`Pipeline::run`] with the scenario's
-    /// `[output]` settings (CSV at full precision: about 20 bytes per value).
+    /// `[output]` settings: CSV at full precision about 21 bytes per value (2 per contact
+    /// flag), Parquet 8, RPC-III 2 ([`FileFormat::bytes_per_value`]).
     pub fn output_estimate(&self) -> OutputEstimate {
-        const VALUE: u64 = 21;
         let samples = self.samples();
         let s = &self.scenario;
+        let th = s.output.time_histories;
         let per_row: u64 = s
             .output
             .channels
             .iter()
-            .map(|c| if c.starts_with("contact") { 2 } else { VALUE })
+            .map(|c| {
+                if th == FileFormat::Csv && c.starts_with("contact") {
+                    2
+                } else {
+                    th.bytes_per_value()
+                }
+            })
             .sum();
-        let loads_bytes = match s.output.time_histories {
-            FileFormat::None => 0,
-            _ => samples as u64 * per_row,
-        };
+        let loads_bytes = samples as u64 * per_row;
         let road_bytes = match s.output.road_files {
             FileFormat::None => 0,
-            _ => {
+            f => {
                 let rows = (self.source.length() / s.road.spacing).max(0.0) as u64 + 1;
-                samples as u64 * 13 * VALUE + rows * 5 * VALUE
+                samples as u64 * 13 * f.bytes_per_value()
+                    + rows * 5 * s.output.grid_format().bytes_per_value()
             }
         };
         OutputEstimate {
@@ -415,8 +420,9 @@ impl Pipeline {
         Ok(PsdResult::new(&long_b, a?, b?))
     }
 
-    /// Damage and life at the locations of `table` from a loads CSV (`t_s` and the table's
-    /// channels `<CHANNEL>_N`, dynamic values as `simulate` and `run` write them).
+    /// Damage and life at the locations of `table` from a loads file: CSV, Parquet or
+    /// RPC-III by extension (`t_s` and the table's channels `<CHANNEL>_N`, dynamic values
+    /// as `simulate` and `run` write them).
     pub fn fatigue_from_loads(&self, loads: &Path, table: LocationTable) -> Result<DamageResult> {
         let s = &self.scenario;
         let cols: Vec<String> = table.channels.iter().map(|c| format!("{c}_N")).collect();
@@ -428,48 +434,58 @@ impl Pipeline {
             kind: Some("loads"),
             time: Some("t_s"),
         };
-        let data = match crate::input::read_csv_checked(loads, Some(&wanted), checks) {
-            Ok(d) => d,
-            Err(Error::Input {
+        let source = table.source.clone();
+        let located = |e: Error| match e {
+            Error::Input {
                 path,
                 row: None,
                 column: Some(c),
                 message,
-            }) if message.starts_with("missing column") => {
-                return Err(Error::Input {
-                    path,
-                    row: None,
-                    message: format!(
-                        "{message}; the location table ({}) needs the channels {}",
-                        table.source,
-                        cols.join(", ")
-                    ),
-                    column: Some(c),
-                });
-            }
-            Err(e) => return Err(e),
+            } if message.starts_with("missing column") => Error::Input {
+                path,
+                row: None,
+                message: format!(
+                    "{message}; the location table ({source}) needs the channels {}",
+                    cols.join(", ")
+                ),
+                column: Some(c),
+            },
+            e => e,
         };
-        let t = &data.columns[0];
-        let distance_m = if t.len() > 1 {
-            (t[t.len() - 1] - t[0]) * s.run.speed
-        } else {
-            0.0
-        };
-        let source = table.source.clone();
-        let mut acc = LifeAccumulator::new(table, s, &self.statics)?;
         let schema = Schema::new(
             "loads",
             wanted.iter().map(|n| Column::new(*n, "", "")).collect(),
         );
+        let mut acc = LifeAccumulator::new(table, s, &self.statics)?;
         acc.begin(&schema)?;
-        let mut start = 0;
-        while start < t.len() {
-            let end = (start + CHUNK).min(t.len());
-            let cols: Vec<&[f64]> = data.columns.iter().map(|c| &c[start..end]).collect();
-            acc.chunk(&Chunk::new(start as u64, cols))?;
-            start = end;
-        }
+        // (first, last) time stamp [s]
+        let (t0, t1) = if crate::input::is_binary_table(loads) {
+            // Parquet and RPC-III stream chunk by chunk: memory does not grow with the file.
+            let mut t = (f64::NAN, f64::NAN);
+            crate::input::stream_binary_table(loads, Some(&wanted), checks, |_, start, c| {
+                if start == 0 {
+                    t.0 = c[0][0];
+                }
+                t.1 = c[0][c[0].len() - 1];
+                acc.chunk(&Chunk::new(start, c.to_vec()))
+            })
+            .map_err(located)?;
+            t
+        } else {
+            let data = crate::input::read_csv_checked(loads, Some(&wanted), checks)
+                .map_err(located)?;
+            let t = &data.columns[0];
+            let mut start = 0;
+            while start < t.len() {
+                let end = (start + CHUNK).min(t.len());
+                let cols: Vec<&[f64]> = data.columns.iter().map(|c| &c[start..end]).collect();
+                acc.chunk(&Chunk::new(start as u64, cols))?;
+                start = end;
+            }
+            (t[0], t[t.len() - 1])
+        };
         acc.finish()?;
+        let distance_m = (t1 - t0) * s.run.speed;
         let lives = acc.lives(distance_m);
         crate::plausibility::check_lives("fatigue", &lives, || {
             format!(

@@ -146,6 +146,27 @@ impl PsdResult {
         }
     }
 
+    /// The columns of `psd.csv` as a table (`psd.parquet`): `f_Hz` and per channel the PSD
+    /// on both roads, the same values in f64.
+    pub fn to_table(&self) -> Result<haulsim_io::Table> {
+        let mut names = vec!["f_Hz".to_string()];
+        let mut cols = vec![self.class[0].freq.clone()];
+        for (c, ((n, _, _), u)) in PSD_CHANNELS.iter().zip(PSD_CSV_UNITS).enumerate() {
+            names.push(format!("{n}_class_{u}"));
+            names.push(format!("{n}_long_{u}"));
+            cols.push(self.class[c].density.clone());
+            cols.push(self.long[c].density.clone());
+        }
+        let e = |what: &str| crate::Error::internal(format!("psd table: {what}"));
+        let schema = haulsim_io::Schema::new(names).map_err(|_| e("column names"))?;
+        let data = haulsim_io::Chunk::from_columns(cols).ok_or_else(|| e("ragged columns"))?;
+        let meta = haulsim_io::Metadata::new()
+            .with("haulsim.kind", "psd")
+            .with("haulsim.boss_height_m", self.summary.boss_height_m.to_string())
+            .with("haulsim.boss_ratio", self.summary.boss_ratio.to_string());
+        haulsim_io::Table::new(schema, meta, data).ok_or_else(|| e("width"))
+    }
+
     /// `psd.csv`: `f_Hz` and per channel the PSD on both roads, header on line 1.
     pub fn to_csv(&self) -> String {
         let mut csv = String::from("f_Hz");

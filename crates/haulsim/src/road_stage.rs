@@ -168,32 +168,53 @@ fn segment_len(points: usize, spacing: f64) -> usize {
     want.min(cap).next_power_of_two().min(points.max(2))
 }
 
-/// Reads the scenario's measured profile: a CSV file with the columns `x_m, left_m,
-/// right_m` [m] (docs/roads.md). Errors name the file, its line and the column.
-pub fn read_profile(spec: &RoadProfileSpec) -> Result<MeasuredProfile> {
+/// Reads the scenario's measured profile: a CSV or Parquet file with the columns `x_m,
+/// left_m, right_m` [m], or an OpenCRG file (`.crg`, text or binary) whose wheel tracks are
+/// taken at `v = ±track_m/2` from the reference line (docs/roads.md). Errors name the file,
+/// its line (CSV) or data row, and the column.
+pub fn read_profile(spec: &RoadProfileSpec, track_m: f64) -> Result<MeasuredProfile> {
     let path = &spec.path;
-    let t = crate::input::read_csv_checked(
-        path,
-        Some(&["x_m", "left_m", "right_m"]),
-        crate::input::TableChecks::default(),
-    )?;
-    let mut cols = t.columns.into_iter();
-    let (Some(x), Some(left), Some(right)) = (cols.next(), cols.next(), cols.next()) else {
-        return Err(Error::internal(
-            "profile columns missing after reading them",
-        ));
+    let is_crg = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("crg"));
+    let (x, left, right, lines) = if is_crg {
+        crate::input::open_input(path)?;
+        let grid = haulsim_io::read_crg(path).map_err(crate::table_sink::io_error)?;
+        let tracks = grid
+            .wheel_tracks(track_m)
+            .map_err(crate::table_sink::io_error)?;
+        (tracks.x_m, tracks.left_m, tracks.right_m, Vec::new())
+    } else {
+        let t = crate::input::read_table_checked(
+            path,
+            Some(&["x_m", "left_m", "right_m"]),
+            crate::input::TableChecks::default(),
+        )?;
+        let mut cols = t.columns.into_iter();
+        let (Some(x), Some(left), Some(right)) = (cols.next(), cols.next(), cols.next()) else {
+            return Err(Error::internal(
+                "profile columns missing after reading them",
+            ));
+        };
+        (x, left, right, t.lines)
     };
+    let binary = lines.is_empty();
     MeasuredProfile::with_interpolation(x, left, right, spec.interpolation).map_err(|e| match e {
         RoadError::Profile {
             column,
             row,
             message,
-        } => Error::input_at(
-            path,
-            row.and_then(|r| t.lines.get(r.wrapping_sub(1)).copied()),
-            Some(column),
-            message,
-        ),
+        } => {
+            let line = row.and_then(|r| lines.get(r.wrapping_sub(1)).copied());
+            let message = match row {
+                Some(r) if binary => {
+                    let what = if is_crg { "cross section" } else { "data row" };
+                    format!("{what} {r}: {message}")
+                }
+                _ => message,
+            };
+            Error::input_at(path, line, Some(column), message)
+        }
         other => Error::internal_from("road profile", other),
     })
 }

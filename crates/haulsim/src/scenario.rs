@@ -187,7 +187,12 @@ const RESIDUES: [(&str, ResidueRule); 3] = [
 ];
 const MEAN_STRESS: [&str; 6] = ["none", "goodman", "gerber", "soderberg", "swt", "fkm"];
 const MINER: [&str; 4] = ["two-slope", "original", "elementary", "haibach"];
-const FORMATS: [(&str, FileFormat); 2] = [("csv", FileFormat::Csv), ("none", FileFormat::None)];
+const FORMATS: [(&str, FileFormat); 4] = [
+    ("csv", FileFormat::Csv),
+    ("parquet", FileFormat::Parquet),
+    ("rpc3", FileFormat::Rpc3),
+    ("none", FileFormat::None),
+];
 const INTERPOLATIONS: [(&str, ProfileInterpolation); 2] = [
     ("cubic-spline", ProfileInterpolation::CubicSpline),
     ("pchip", ProfileInterpolation::Pchip),
@@ -435,30 +440,63 @@ impl Default for FatigueParams {
     }
 }
 
-/// A file format for time histories and road files (`[output]`).
-///
-/// New formats (Parquet, RPC-III) are added here as variants and mapped to their writers
-/// by the front end that builds the sinks.
+/// A file format for time histories and road files (`[output]`), mapped to its writer by
+/// the front end that builds the sinks ([`crate::CsvSink`], [`crate::TableFileSink`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[non_exhaustive]
 pub enum FileFormat {
     /// Plain CSV, header on line 1 ([`crate::CsvSink`]).
     Csv,
+    /// Apache Parquet: one DOUBLE column per channel, provenance in the footer's key-value
+    /// metadata, written in row groups while streaming (`haulsim_io::ParquetWriter`).
+    Parquet,
+    /// RPC-III (MTS `.rsp`): 16-bit channels with a scale factor each, every sample within
+    /// half a scale step of its value (`haulsim_io::Rpc3Writer`; docs/io.md). A road grid
+    /// is a function of distance, not of time, so with `road_files = "rpc3"` the wheel
+    /// inputs are `.rsp` and the road grid is written as Parquet.
+    Rpc3,
     /// Not written.
     None,
 }
 
 impl FileFormat {
-    /// The scenario name (`"csv"`, `"none"`).
+    /// The scenario name (`"csv"`, `"parquet"`, `"rpc3"`, `"none"`).
     pub fn name(self) -> &'static str {
         name_of(&FORMATS, self)
+    }
+
+    /// The format of a scenario name (case-insensitive), `None` when unknown.
+    pub fn from_name(name: &str) -> Option<FileFormat> {
+        FORMATS
+            .iter()
+            .find(|(n, _)| n.eq_ignore_ascii_case(name.trim()))
+            .map(|(_, f)| *f)
+    }
+
+    /// The scenario names of all formats.
+    pub fn names() -> Vec<&'static str> {
+        FORMATS.iter().map(|(n, _)| *n).collect()
     }
 
     /// File extension of the format, `None` for [`FileFormat::None`].
     pub fn extension(self) -> Option<&'static str> {
         match self {
             FileFormat::Csv => Some("csv"),
+            FileFormat::Parquet => Some("parquet"),
+            FileFormat::Rpc3 => Some("rsp"),
             FileFormat::None => None,
+        }
+    }
+
+    /// Expected bytes per value of a time history in this format: CSV about 21 (shortest
+    /// round-trip decimals of simulated loads), Parquet 8 (DOUBLE; compression of
+    /// simulated noise-like signals saves little), RPC-III 2 (16-bit integers), none 0.
+    pub fn bytes_per_value(self) -> u64 {
+        match self {
+            FileFormat::Csv => 21,
+            FileFormat::Parquet => 8,
+            FileFormat::Rpc3 => 2,
+            FileFormat::None => 0,
         }
     }
 }
@@ -482,6 +520,41 @@ impl Default for OutputParams {
             channels: crate::LOAD_COLUMNS.iter().map(|s| s.to_string()).collect(),
             road_files: FileFormat::Csv,
         }
+    }
+}
+
+impl OutputParams {
+    /// The format of the road grid: that of `road_files`, except that RPC-III (a format of
+    /// time histories) writes the grid, a function of distance, as Parquet.
+    pub fn grid_format(&self) -> FileFormat {
+        match self.road_files {
+            FileFormat::Rpc3 => FileFormat::Parquet,
+            f => f,
+        }
+    }
+
+    /// The loads channels of a list as `[output] channels` (or `--channels`) gives it:
+    /// `t_s` first (added when absent), each name a column of [`crate::LOAD_COLUMNS`], no
+    /// repeats. The error says what is wrong.
+    pub fn channel_list<S: AsRef<str>>(list: &[S]) -> std::result::Result<Vec<String>, String> {
+        let mut out = vec!["t_s".to_string()];
+        for c in list {
+            let c = c.as_ref().trim().to_string();
+            if !crate::LOAD_COLUMNS.contains(&c.as_str()) {
+                return Err(format!(
+                    "unknown channel \"{c}\", expected columns of the loads: {}",
+                    crate::LOAD_COLUMNS.join(", ")
+                ));
+            }
+            if out.contains(&c) {
+                if c == "t_s" {
+                    continue;
+                }
+                return Err(format!("channel \"{c}\" repeated"));
+            }
+            out.push(c);
+        }
+        Ok(out)
     }
 }
 
@@ -1244,26 +1317,7 @@ fn build_output(raw: RawOutput, ctx: &Ctx) -> Result<OutputParams> {
     let channels = match raw.channels {
         None => d.channels,
         Some(list) => {
-            let mut out = vec!["t_s".to_string()];
-            for c in list {
-                if !crate::LOAD_COLUMNS.contains(&c.as_str()) {
-                    return Err(ctx.err(
-                        "output.channels",
-                        format!(
-                            "unknown channel \"{c}\", expected columns of the loads: {}",
-                            crate::LOAD_COLUMNS.join(", ")
-                        ),
-                    ));
-                }
-                if out.contains(&c) {
-                    if c == "t_s" {
-                        continue;
-                    }
-                    return Err(ctx.err("output.channels", format!("channel \"{c}\" repeated")));
-                }
-                out.push(c);
-            }
-            out
+            OutputParams::channel_list(&list).map_err(|m| ctx.err("output.channels", m))?
         }
     };
     Ok(OutputParams {
@@ -1404,7 +1458,7 @@ mod tests {
                 2,
             ),
             (
-                "[output]\nroad_files = \"parquet\"\n",
+                "[output]\nroad_files = \"hdf5\"\n",
                 "output.road_files",
                 2,
             ),

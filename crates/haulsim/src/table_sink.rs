@@ -4,7 +4,8 @@
 use std::path::{Path, PathBuf};
 
 use crate::error::{Error, Result};
-use crate::sink::{Chunk, RecordSink, Schema};
+use crate::scenario::{FileFormat, Scenario};
+use crate::sink::{Chunk, CsvSink, RecordSink, Schema};
 
 /// Maps a `haulsim-io` error: OS write failures keep their kind, bad content is an input
 /// error naming the file, misuse is internal.
@@ -23,6 +24,8 @@ pub struct TableFileSink {
     metadata: haulsim_io::Metadata,
     options: haulsim_io::WriteOptions,
     inner: Option<Box<dyn haulsim_io::TableSink>>,
+    /// The column buffers handed to the writer, reused from chunk to chunk.
+    spare: Vec<Vec<f64>>,
 }
 
 impl TableFileSink {
@@ -38,6 +41,7 @@ impl TableFileSink {
             metadata,
             options,
             inner: None,
+            spare: Vec::new(),
         })
     }
 
@@ -55,8 +59,28 @@ impl RecordSink for TableFileSink {
         if options.delta_t_s.is_none() {
             options.delta_t_s = schema.sample_rate_hz.map(|f| 1.0 / f);
         }
+        let mut metadata = self.metadata.clone();
+        if metadata.get(COLUMNS_KEY).is_none() {
+            let columns: serde_json::Map<String, serde_json::Value> = schema
+                .columns
+                .iter()
+                .map(|c| {
+                    (
+                        c.name.clone(),
+                        serde_json::json!({"unit": c.unit, "description": c.description}),
+                    )
+                })
+                .collect();
+            metadata.set(COLUMNS_KEY, serde_json::Value::Object(columns).to_string());
+        }
+        if let Some(f) = schema.sample_rate_hz {
+            metadata.set("haulsim.sample_rate_hz", f.to_string());
+        }
+        if let Some(dx) = schema.spacing_m {
+            metadata.set("haulsim.spacing_m", dx.to_string());
+        }
         self.inner = Some(
-            haulsim_io::create_table_writer(&self.path, names, &self.metadata, &options)
+            haulsim_io::create_table_writer(&self.path, names, &metadata, &options)
                 .map_err(io_error)?,
         );
         Ok(())
@@ -67,10 +91,17 @@ impl RecordSink for TableFileSink {
             .inner
             .as_mut()
             .ok_or_else(|| Error::internal("table sink: chunk before begin"))?;
-        let cols: Vec<Vec<f64>> = chunk.columns().iter().map(|c| c.to_vec()).collect();
+        let mut cols = std::mem::take(&mut self.spare);
+        cols.resize_with(chunk.columns().len(), Vec::new);
+        for (dst, src) in cols.iter_mut().zip(chunk.columns()) {
+            dst.clear();
+            dst.extend_from_slice(src);
+        }
         let ch = haulsim_io::Chunk::from_columns(cols)
             .ok_or_else(|| Error::internal("table sink: ragged chunk"))?;
-        w.write_chunk(&ch).map_err(io_error)
+        let r = w.write_chunk(&ch).map_err(io_error);
+        self.spare = ch.into_columns();
+        r
     }
 
     fn finish(&mut self) -> Result<()> {
@@ -80,6 +111,51 @@ impl RecordSink for TableFileSink {
             .ok_or_else(|| Error::internal("table sink: finish before begin"))?;
         w.finish().map_err(io_error)
     }
+}
+
+/// Footer key of the column units and descriptions (JSON object `{name: {unit,
+/// description}}`).
+pub const COLUMNS_KEY: &str = "haulsim.columns";
+
+/// The key-value metadata haulsim writes into Parquet footers and RPC-III headers: what the
+/// file holds and the scenario that made it. Only what the scenario determines goes in (no
+/// command line, no scenario path), so the same scenario and seed give the same file
+/// wherever it is run (RPC-III keeps the entries that fit its 96-byte records).
+pub fn file_metadata(scn: &Scenario, kind: &str) -> haulsim_io::Metadata {
+    haulsim_io::Metadata::new()
+        .with("haulsim.kind", kind)
+        .with("haulsim.version", crate::provenance::VERSION)
+        .with("haulsim.git_commit", crate::provenance::GIT_COMMIT)
+        .with("haulsim.seed", scn.seed().to_string())
+        .with("haulsim.scenario_sha256", scn.content_hash())
+        .with("haulsim.scenario_toml", scn.resolved_toml())
+}
+
+/// A sink writing the time history `stem` (`loads`, `wheel_inputs`, `road`) in `format`
+/// beside `stem`: `stem.csv` through [`CsvSink`], `stem.parquet` / `stem.rsp` through
+/// [`TableFileSink`] with `metadata`; `None` for [`FileFormat::None`].
+pub fn format_sink(
+    stem: &Path,
+    format: FileFormat,
+    metadata: haulsim_io::Metadata,
+) -> Result<Option<Box<dyn RecordSink>>> {
+    let Some(ext) = format.extension() else {
+        return Ok(None);
+    };
+    let path = stem.with_extension(ext);
+    Ok(Some(match format {
+        FileFormat::Csv => Box::new(CsvSink::create(&path)?),
+        _ => Box::new(TableFileSink::new(
+            &path,
+            metadata,
+            haulsim_io::WriteOptions::default(),
+        )?),
+    }))
+}
+
+/// Writes a whole in-memory table (the PSDs) to `path`, format by extension.
+pub fn write_table_file(path: &Path, table: &haulsim_io::Table) -> Result<()> {
+    haulsim_io::write_table(path, table, &haulsim_io::WriteOptions::default()).map_err(io_error)
 }
 
 /// Reads a whole table file by extension (`.csv`, `.parquet`, `.rsp`/`.rpc`) with the

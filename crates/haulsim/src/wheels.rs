@@ -12,7 +12,7 @@ use road::{RoadError, WheelChunk, WheelInputStream};
 /// Wheel-input chunk size of the streaming stages [samples].
 pub(crate) const CHUNK: usize = 4096;
 
-/// Wheel inputs read from a CSV file.
+/// Wheel inputs read from a CSV, Parquet or RPC-III file.
 #[derive(Debug, Clone)]
 pub struct WheelTable {
     /// The file.
@@ -28,12 +28,13 @@ pub struct WheelTable {
 }
 
 impl WheelTable {
-    /// Reads `t_s, q1_m..q6_m` and optionally `dq1_mps..dq6_mps`; the time step must be
-    /// uniform. Errors name the file, row and column.
+    /// Reads `t_s, q1_m..q6_m` and optionally `dq1_mps..dq6_mps` from a CSV, Parquet or
+    /// RPC-III file (by extension); the time step must be uniform. Errors name the file,
+    /// row and column.
     pub fn read(path: &Path) -> Result<WheelTable> {
         // Unique column names, values in range, `t_s` strictly increasing and uniform within
         // 1e-6 of its first step, at least two rows (crate::bounded::TimeAxis).
-        let table = crate::input::read_csv_checked(
+        let table = crate::input::read_table_checked(
             path,
             None,
             crate::input::TableChecks {
