@@ -114,11 +114,14 @@ pub(crate) fn read_csv_checked(
     read_csv_checked_from(open_input(path)?, path, wanted, Header::Present, checks)
 }
 
-/// Whether `path` names a binary table file (`.parquet`, `.pq`, `.rsp`, `.rpc`, `.tim`),
-/// read through `haulsim-io`; anything else is read as CSV.
+/// Whether `path` is a binary table file read through `haulsim-io`: Parquet or RPC-III by
+/// its first bytes (`PAR1`, `FORMAT`), else by its extension (`.parquet`, `.pq`, `.rsp`,
+/// `.rpc`, `.tim`; `haulsim_io::TableFormat::detect`); anything else is read as CSV. This is
+/// the one dispatch of every table input (`fatigue --loads`, `simulate --wheel-inputs`,
+/// `[road] profile`).
 pub(crate) fn is_binary_table(path: &Path) -> bool {
     matches!(
-        haulsim_io::TableFormat::from_path(path),
+        haulsim_io::TableFormat::detect(path),
         Ok(haulsim_io::TableFormat::Parquet | haulsim_io::TableFormat::Rpc3)
     )
 }

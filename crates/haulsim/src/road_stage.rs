@@ -168,15 +168,25 @@ fn segment_len(points: usize, spacing: f64) -> usize {
     want.min(cap).next_power_of_two().min(points.max(2))
 }
 
+/// Whether the file at `path` begins with `$`.
+fn starts_with_dollar(path: &std::path::Path) -> bool {
+    use std::io::Read;
+    let mut b = [0u8; 1];
+    std::fs::File::open(path).is_ok_and(|mut f| matches!(f.read(&mut b), Ok(1)) && b[0] == b'$')
+}
+
 /// Reads the scenario's measured profile: a CSV or Parquet file with the columns `x_m,
 /// left_m, right_m` [m], or an OpenCRG file (`.crg`, text or binary) whose wheel tracks are
 /// taken at `v = ±track_m/2` from the reference line (docs/roads.md). Errors name the file,
 /// its line (CSV) or data row, and the column.
 pub fn read_profile(spec: &RoadProfileSpec, track_m: f64) -> Result<MeasuredProfile> {
     let path = &spec.path;
+    // OpenCRG by extension or by content: its files begin with a `$` block keyword
+    // (`$CT`, `$ROAD_CRG`), which no CSV or Parquet file does.
     let is_crg = path
         .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("crg"));
+        .is_some_and(|e| e.eq_ignore_ascii_case("crg"))
+        || starts_with_dollar(path);
     let (x, left, right, lines) = if is_crg {
         crate::input::open_input(path)?;
         let grid = haulsim_io::read_crg(path).map_err(crate::table_sink::io_error)?;

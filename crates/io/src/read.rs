@@ -41,9 +41,39 @@ impl TableFormat {
     }
 }
 
-/// Opens a table file for streaming, by extension.
+impl TableFormat {
+    /// The format of an existing file by its content, else by its extension: a file that
+    /// begins with Parquet's magic `PAR1` is Parquet, one that begins with the RPC-III
+    /// header's first key `FORMAT` is RPC-III, whatever its name; otherwise
+    /// [`TableFormat::from_path`]. A file that cannot be opened is left to the reader (which
+    /// reports it); a truncated or damaged beginning falls back to the extension, whose
+    /// reader then names what is wrong.
+    pub fn detect(path: &Path) -> Result<TableFormat> {
+        use std::io::Read;
+        let mut head = [0u8; 6];
+        let mut n = 0;
+        if let Ok(mut f) = std::fs::File::open(path) {
+            while n < head.len() {
+                match f.read(&mut head[n..]) {
+                    Ok(0) | Err(_) => break,
+                    Ok(k) => n += k,
+                }
+            }
+        }
+        if n >= 4 && &head[..4] == b"PAR1" {
+            return Ok(TableFormat::Parquet);
+        }
+        if n == 6 && &head == b"FORMAT" {
+            return Ok(TableFormat::Rpc3);
+        }
+        TableFormat::from_path(path)
+    }
+}
+
+/// Opens a table file for streaming; the format by content, else by extension
+/// ([`TableFormat::detect`]).
 pub fn open_table(path: &Path) -> Result<Box<dyn TableSource>> {
-    Ok(match TableFormat::from_path(path)? {
+    Ok(match TableFormat::detect(path)? {
         TableFormat::Csv => Box::new(CsvReader::open(path)?),
         TableFormat::Parquet => Box::new(ParquetReader::open(path)?),
         TableFormat::Rpc3 => Box::new(Rpc3Reader::open(path)?),
@@ -234,7 +264,7 @@ impl Validator {
     }
 }
 
-/// Reads a whole table by extension (`.csv`, `.parquet`, `.rsp`/`.rpc`), rejecting
+/// Reads a whole table (format by content, else extension: `.csv`, `.parquet`, `.rsp`/`.rpc`), rejecting
 /// non-finite values and duplicate names, with at least 2 rows.
 pub fn read_table(path: &Path) -> Result<Table> {
     read_table_checked(path, &Validation::default())
