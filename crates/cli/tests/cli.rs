@@ -1223,13 +1223,29 @@ fn parquet_and_rpc3_outputs_round_trip_through_fatigue_and_simulate() {
     }
     // bad values and bad files: exit 2, nothing written
     let o = haulsim(
-        &["run", "--config", "s.toml", "--out", "x", "--time-histories", "xlsx"],
+        &[
+            "run",
+            "--config",
+            "s.toml",
+            "--out",
+            "x",
+            "--time-histories",
+            "xlsx",
+        ],
         d.path(),
     );
     assert_eq!(o.status.code(), Some(2));
     assert!(text(&o).1.contains("--time-histories"), "{:?}", text(&o));
     let o = haulsim(
-        &["run", "--config", "s.toml", "--out", "x", "--channels", "FSX_N"],
+        &[
+            "run",
+            "--config",
+            "s.toml",
+            "--out",
+            "x",
+            "--channels",
+            "FSX_N",
+        ],
         d.path(),
     );
     assert_eq!(o.status.code(), Some(2));
@@ -1240,15 +1256,31 @@ fn parquet_and_rpc3_outputs_round_trip_through_fatigue_and_simulate() {
     std::fs::write(d.path().join("cut.rsp"), &bytes[..bytes.len() - 4096]).unwrap();
     for args in [
         vec!["fatigue", "--loads", "cut.parquet", "--config", "s.toml"],
-        vec!["simulate", "--config", "s.toml", "--wheel-inputs", "cut.rsp"],
-        vec!["fatigue", "--loads", "pq/wheel_inputs.parquet", "--config", "s.toml"],
+        vec![
+            "simulate",
+            "--config",
+            "s.toml",
+            "--wheel-inputs",
+            "cut.rsp",
+        ],
+        vec![
+            "fatigue",
+            "--loads",
+            "pq/wheel_inputs.parquet",
+            "--config",
+            "s.toml",
+        ],
     ] {
         let mut args = args.clone();
         args.extend(["--out", "x"]);
         let o = haulsim(&args, d.path());
         assert_eq!(o.status.code(), Some(2), "{args:?}: {:?}", text(&o));
         let file = args[2].rsplit('/').next().unwrap().to_string();
-        let file = if args[0] == "simulate" { args[4] } else { &file };
+        let file = if args[0] == "simulate" {
+            args[4]
+        } else {
+            &file
+        };
         assert!(text(&o).1.contains(file), "{args:?}: {:?}", text(&o));
         assert!(!d.path().join("x").exists(), "{args:?}: output written");
     }

@@ -109,10 +109,7 @@ fn main() -> Res<()> {
             let t0 = Instant::now();
             match &options {
                 None => replay(&c, &mut haulsim::CsvSink::create(&path)?)?,
-                Some(o) => replay(
-                    &c,
-                    &mut TableFileSink::new(&path, meta.clone(), o.clone())?,
-                )?,
+                Some(o) => replay(&c, &mut TableFileSink::new(&path, meta.clone(), o.clone())?)?,
             }
             best = best.min(t0.elapsed().as_secs_f64());
         }

@@ -472,8 +472,8 @@ impl Pipeline {
             .map_err(located)?;
             t
         } else {
-            let data = crate::input::read_csv_checked(loads, Some(&wanted), checks)
-                .map_err(located)?;
+            let data =
+                crate::input::read_csv_checked(loads, Some(&wanted), checks).map_err(located)?;
             let t = &data.columns[0];
             let mut start = 0;
             while start < t.len() {

@@ -162,7 +162,10 @@ impl PsdResult {
         let data = haulsim_io::Chunk::from_columns(cols).ok_or_else(|| e("ragged columns"))?;
         let meta = haulsim_io::Metadata::new()
             .with("haulsim.kind", "psd")
-            .with("haulsim.boss_height_m", self.summary.boss_height_m.to_string())
+            .with(
+                "haulsim.boss_height_m",
+                self.summary.boss_height_m.to_string(),
+            )
             .with("haulsim.boss_ratio", self.summary.boss_ratio.to_string());
         haulsim_io::Table::new(schema, meta, data).ok_or_else(|| e("width"))
     }

@@ -1457,11 +1457,7 @@ mod tests {
                 "output.time_histories",
                 2,
             ),
-            (
-                "[output]\nroad_files = \"hdf5\"\n",
-                "output.road_files",
-                2,
-            ),
+            ("[output]\nroad_files = \"hdf5\"\n", "output.road_files", 2),
             ("[output]\nchannels = [\"FSX_N\"]\n", "output.channels", 2),
             (
                 "[fatigue]\nmean_stress = \"fkm\"\nmean_stress_sensitivity = 1.5\n",

@@ -6,8 +6,7 @@ use std::path::{Path, PathBuf};
 
 use haulsim::road::Track;
 use haulsim::{
-    Error, FileFormat, NoProgress, Pipeline, RecordSink, RunSinks, Scenario, WheelInput,
-    WheelTable,
+    Error, FileFormat, NoProgress, Pipeline, RecordSink, RunSinks, Scenario, WheelInput, WheelTable,
 };
 
 /// A fresh directory under the system temp dir for one test.
@@ -84,7 +83,10 @@ fn val_streamed_lives_equal_fatigue_from_written_loads_in_every_format() {
             let (a, b) = (run.damage.weakest().unwrap(), back.weakest().unwrap());
             assert_eq!(a.location, b.location);
             let rel = (a.damage - b.damage).abs() / a.damage;
-            println!("RPC-III: weakest damage {} vs {} (rel {rel:.2e})", a.damage, b.damage);
+            println!(
+                "RPC-III: weakest damage {} vs {} (rel {rel:.2e})",
+                a.damage, b.damage
+            );
             assert!(rel < 0.01, "{rel}");
         } else {
             for (a, b) in run.damage.lives.iter().zip(&back.lives) {
@@ -111,8 +113,15 @@ fn val_streamed_lives_equal_fatigue_from_written_loads_in_every_format() {
             run.simulation.channels.get("FSA_N").unwrap(),
             sim.channels.get("FSA_N").unwrap(),
         );
-        let tol = if format == FileFormat::Rpc3 { 1e-2 } else { 1e-9 };
-        assert!((a.rms - b.rms).abs() <= tol * a.rms, "{format:?}: {a:?} vs {b:?}");
+        let tol = if format == FileFormat::Rpc3 {
+            1e-2
+        } else {
+            1e-9
+        };
+        assert!(
+            (a.rms - b.rms).abs() <= tol * a.rms,
+            "{format:?}: {a:?} vs {b:?}"
+        );
     }
     std::fs::remove_dir_all(&d).unwrap();
 }
@@ -151,7 +160,11 @@ fn write_profiles(d: &Path) {
         r.push(ri);
     }
     std::fs::write(d.join("p.csv"), text).unwrap();
-    write_parquet(&d.join("p.parquet"), &["x_m", "left_m", "right_m"], vec![x, l, r]);
+    write_parquet(
+        &d.join("p.parquet"),
+        &["x_m", "left_m", "right_m"],
+        vec![x, l, r],
+    );
 }
 
 fn write_parquet(path: &Path, names: &[&str], cols: Vec<Vec<f64>>) {
@@ -305,7 +318,9 @@ fn bad_binary_inputs_name_the_file_and_the_problem() {
     run_writing(&p, &sub, FileFormat::Rpc3);
     let bytes = std::fs::read(sub.join("loads.rsp")).unwrap();
     std::fs::write(d.join("cut.rsp"), &bytes[..bytes.len() - 1000]).unwrap();
-    let e = p.fatigue_from_loads(&d.join("cut.rsp"), table()).unwrap_err();
+    let e = p
+        .fatigue_from_loads(&d.join("cut.rsp"), table())
+        .unwrap_err();
     expect_input_error(e, "cut.rsp", "truncated");
     // wheel inputs with five wheels (a wrong channel count)
     let t: Vec<f64> = (0..100).map(|i| i as f64 / 200.0).collect();
