@@ -144,3 +144,37 @@ fn regress_same_table_three_formats() {
         }
     }
 }
+
+/// Readers dispatch on the content before the extension: a Parquet or RPC-III file under
+/// another name (`.dat`, `.csv`) reads as what it is, bit for bit (Parquet) or equal to the
+/// same file under its own name (RPC-III); a text file keeps the extension rule.
+#[test]
+fn regress_format_detected_by_content() {
+    let d = TempDir::new("detect");
+    let (schema, data) = loads_like(3000, 4, 5);
+    let t = Table::new(schema, Metadata::new(), data).unwrap();
+    for ext in ["parquet", "rsp"] {
+        let p = d.join(&format!("t.{ext}"));
+        write_table(&p, &t, &WriteOptions::default()).unwrap();
+        let want = read_table(&p).unwrap();
+        for other in ["dat", "csv"] {
+            let q = d.join(&format!("{ext}-as.{other}"));
+            std::fs::copy(&p, &q).unwrap();
+            let got = read_table(&q).unwrap_or_else(|e| panic!("{ext} as .{other}: {e}"));
+            assert_eq!(got.schema, want.schema, "{ext} as .{other}");
+            for c in 0..t.schema.len() {
+                assert_eq!(got.data.column(c), want.data.column(c), "{ext} as .{other}");
+            }
+        }
+    }
+    assert_eq!(
+        haulsim_io::TableFormat::detect(&d.join("parquet-as.dat")).unwrap(),
+        haulsim_io::TableFormat::Parquet
+    );
+    // A text file named .dat: no magic, and the extension names no format.
+    let p = csv(&d, "x.dat", "t_s,F_N\n0,1\n0.1,2\n");
+    assert!(matches!(
+        read_table(&p).unwrap_err(),
+        IoError::UnsupportedFormat { .. }
+    ));
+}
