@@ -13,7 +13,16 @@ pub fn io_error(e: haulsim_io::IoError) -> Error {
     match e {
         haulsim_io::IoError::Io { path, source } => Error::write(path, source),
         haulsim_io::IoError::Usage { .. } => Error::internal_from("table writer", e),
-        other => Error::input(other.path().to_path_buf(), other.to_string()),
+        other => {
+            // the crate's messages begin with the file, which `Error::input` prints itself
+            let path = other.path().to_path_buf();
+            let text = other.to_string();
+            let prefix = format!("{}: ", path.display());
+            let message = text
+                .strip_prefix(&prefix)
+                .map_or(text.clone(), str::to_string);
+            Error::input(path, message)
+        }
     }
 }
 
