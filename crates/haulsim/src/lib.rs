@@ -50,6 +50,7 @@
 
 pub use fatigue;
 pub use frame;
+pub use haulsim_io;
 pub use road;
 pub use signal;
 pub use vehicle;
@@ -119,5 +120,8 @@ pub use study_stage::{
     StudyCase, StudyPlan, StudyResult, StudyRow, Trend, Verdict, axis_column, merge_shards,
     parse_rows, rows_csv, rows_header, run_jobs, write_shard, write_study,
 };
-pub use table_sink::{TableFileSink, io_error, read_table_file};
+pub use table_sink::{
+    COLUMNS_KEY, TableFileSink, file_metadata, format_sink, io_error, read_table_file,
+    write_table_file,
+};
 pub use wheels::{WheelTable, wheel_schema};
