@@ -1212,6 +1212,8 @@ fn plain_defaults_table() -> &'static toml::Table {
             vehicle: VehicleParams::default(),
             run: RunParams::default(),
             fatigue: FatigueParams::default(),
+            frame: FrameParams::default(),
+            vehicle_from_frame: false,
             output: OutputParams::default(),
             study: StudyParams::default(),
             source: Source {
