@@ -1191,14 +1191,9 @@ fn frame_command_reports_and_refuses_bad_frames() {
     }
     let case = &j["cases"][0];
     assert_eq!(case["channel"], "FSA");
-    assert_eq!(
-        case["displacements"]["A"].as_array().unwrap().len() >= 6,
-        true
-    );
-    assert_eq!(
-        case["end_forces"]["m1"]["i"].as_array().unwrap().len() >= 6,
-        true
-    );
+    // [ux, uy, uz, rx, ry, rz]; [N, Vy, Vz, T, My, Mz, B] (the channel carries warping).
+    assert_eq!(case["displacements"]["A"].as_array().unwrap().len(), 6);
+    assert_eq!(case["end_forces"]["m1"]["i"].as_array().unwrap().len(), 7);
     for f in ["frame.png", "locations.csv", "frame.json"] {
         assert!(d.path().join("fr").join(f).exists(), "{f}");
     }

@@ -462,6 +462,8 @@ impl CriticalPlanes {
         })
     }
 
+    // index loops over samples and channels read like the superposition they implement
+    #[allow(clippy::needless_range_loop)]
     fn push(&mut self, cols: &[&[f64]]) -> Result<()> {
         use rayon::prelude::*;
         let n = cols.first().map_or(0, |c| c.len());
@@ -488,7 +490,7 @@ impl CriticalPlanes {
                 }
                 st.planes
                     .push(&st.buf)
-                    .map_err(|e| Error::internal_from(&format!("critical plane, location {k}"), e))
+                    .map_err(|e| Error::internal_from(format!("critical plane, location {k}"), e))
             })
     }
 
