@@ -1526,6 +1526,9 @@ mod tests {
                 let v = rest.split('#').next().unwrap_or("").trim();
                 if k.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
                     && !table.is_empty()
+                    // `[fatigue.details.<name>]` is an example of a user-named table;
+                    // `build_fatigue` checks its categories (10-1000 MPa).
+                    && !table.starts_with("fatigue.details.")
                     && v.parse::<f64>().is_ok()
                     && k != "seed"
                 {

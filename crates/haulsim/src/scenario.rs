@@ -1558,7 +1558,13 @@ mod tests {
                     .next()
                     .unwrap()
                     .to_string();
-                assert!(resolved.contains(&format!("[{table}]")), "{table}");
+                // `[fatigue.details.<name>]` is a commented example of a user-named table
+                // (the defaults have none; `resolved_toml` writes the ones given).
+                if !table.starts_with("fatigue.details.") {
+                    assert!(resolved.contains(&format!("[{table}]")), "{table}");
+                }
+            } else if table.starts_with("fatigue.details.") {
+                continue;
             } else if let Some((k, _)) = l.split_once(" = ") {
                 let k = k.trim();
                 if !k.contains(' ') {
