@@ -168,7 +168,7 @@ const FRONT: [Range; 6] = axle_ranges!("front", "front");
 const MIDDLE: [Range; 6] = axle_ranges!("middle", "middle");
 const REAR: [Range; 6] = axle_ranges!("rear", "rear");
 
-const BASE: [Range; 38] = [
+const BASE: [Range; 39] = [
     // [road]
     Range {
         key: "road.length",
@@ -476,6 +476,14 @@ const BASE: [Range; 38] = [
         max: 1e15,
         unit: "-",
         reason: "0 = no cut-off; otherwise above fatigue.sn.knee_cycles (EN 1993-1-9: 1e8)",
+    },
+    Range {
+        key: "study.seeds",
+        min: 1.0,
+        min_exclusive: false,
+        max: 1e5,
+        unit: "-",
+        reason: "replicate road seeds per case of `study`: 1 = one realization (the paper); 10-100 for confidence intervals; 1e5 bounds the case list held in memory",
     },
 ];
 
