@@ -1499,7 +1499,7 @@ mod tests {
 
     #[test]
     fn table_has_unique_keys_and_sane_bounds() {
-        assert_eq!(RANGES.len(), 56);
+        assert_eq!(RANGES.len(), 57);
         for (i, r) in RANGES.iter().enumerate() {
             assert!(!r.key.is_empty(), "entry {i} empty");
             assert!(
