@@ -772,8 +772,9 @@ fn provenance_is_in_the_summary_and_data_files_do_not_depend_on_the_config_path(
     names.sort();
     assert!(names.contains(&"manifest.json".to_string()));
     for n in &names {
-        // summary.json holds the config path and the command line; the manifest its size.
-        if n == "summary.json" || n == "manifest.json" {
+        // summary.json and report.html hold the config path and the command line; the
+        // manifest their sizes.
+        if n == "summary.json" || n == "manifest.json" || n == "report.html" {
             continue;
         }
         let a = std::fs::read(d.path().join("a").join(n)).unwrap();
