@@ -73,6 +73,8 @@ fn certain(hi: f64, lo: f64) -> bool {
     let up = f64::from_bits(hb.wrapping_add(1)) - hi;
     let down = hi - f64::from_bits(hb.wrapping_sub(1));
     let spacing = if lo >= 0.0 { up } else { down };
+    // `&` of both comparisons, not `Range::contains` (`&&`): no branch in the lanes.
+    #[allow(clippy::manual_range_contains)]
     let normal = (hi >= f64::MIN_POSITIVE) & (hi < f64::INFINITY);
     (hb & ((1 << 52) - 1) != 0) & normal & (lo.abs() < 0.4375 * spacing)
 }

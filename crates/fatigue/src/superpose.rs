@@ -648,6 +648,7 @@ fn stress_rows_lanes<const L: usize>(
 /// round-to-nearest, so the order of the comparisons does not matter) and whether every
 /// value is finite (`x − x` is 0 for finite x and NaN otherwise).
 #[inline(always)]
+#[allow(clippy::eq_op)] // `x - x` on purpose: 0 for finite x, NaN otherwise
 fn row_stats<const L: usize>(s: &[f64]) -> RowStats {
     let mut lo = [f64::INFINITY; L];
     let mut hi = [f64::NEG_INFINITY; L];
