@@ -98,14 +98,9 @@ fn run_on_a_short_road_writes_every_file_and_a_summary() {
             "{f} has a comment line"
         );
     }
-    // The built-in frame's recovery points, one row each (the header, then as many rows as
-    // the frame's location table, which `haulsim frame` writes).
+    // The default structure, the side-rail estimate: 48 locations, one row each.
     let dmg = std::fs::read_to_string(d.path().join("out/damage.csv")).unwrap();
-    let o = haulsim(&["frame", "--config", "s.toml", "--out", "fr"], d.path());
-    assert!(o.status.success(), "{:?}", text(&o));
-    let locs = std::fs::read_to_string(d.path().join("fr/locations.csv")).unwrap();
-    assert_eq!(dmg.lines().count(), locs.lines().count());
-    assert!(dmg.lines().count() > 1000, "{}", dmg.lines().count());
+    assert_eq!(dmg.lines().count(), 49);
     // No staging directory is left.
     let names: Vec<String> = std::fs::read_dir(d.path().join("out"))
         .unwrap()
@@ -706,9 +701,9 @@ fn streamed_lives_without_time_histories_equal_fatigue_from_the_written_loads() 
         damage_column(&d.path().join("a/damage.csv")),
         damage_column(&d.path().join("f/damage.csv")),
     );
-    // Every recovery point of the built-in frame, the same in both.
+    // Every location of the default structure (the 48 of the side-rail estimate), both runs.
     assert_eq!(a.len(), f.len());
-    assert!(a.len() > 1000, "{}", a.len());
+    assert_eq!(a.len(), 48);
     // loads.csv holds round-trip decimals, so the lives are the same numbers; 1e-9 relative.
     for (x, y) in a.iter().zip(&f) {
         assert!((x - y).abs() <= 1e-9 * x.abs(), "{x} vs {y}");

@@ -482,15 +482,16 @@ impl Pipeline {
         let settings = FatigueSettings::of_table(&s.fatigue, &table);
         let mut acc = LifeAccumulator::new(table, s, &self.statics)?;
         acc.begin(&schema)?;
-        // (first, last) time stamp [s]
-        let (t0, t1) = if crate::input::is_binary_table(loads) {
+        // (first, last) time stamp [s] and the number of rows
+        let (t0, t1, rows) = if crate::input::is_binary_table(loads) {
             // Parquet and RPC-III stream chunk by chunk: memory does not grow with the file.
-            let mut t = (f64::NAN, f64::NAN);
+            let mut t = (f64::NAN, f64::NAN, 0usize);
             crate::input::stream_binary_table(loads, Some(&wanted), checks, |_, start, c| {
                 if start == 0 {
                     t.0 = c[0][0];
                 }
                 t.1 = c[0][c[0].len() - 1];
+                t.2 = start as usize + c[0].len();
                 acc.chunk(&Chunk::new(start, c.to_vec()))
             })
             .map_err(located)?;
@@ -506,9 +507,25 @@ impl Pipeline {
                 acc.chunk(&Chunk::new(start as u64, cols))?;
                 start = end;
             }
-            (t[0], t[t.len() - 1])
+            (t[0], t[t.len() - 1], t.len())
         };
         acc.finish()?;
+        // The time step must be one the simulation could have written (the range of
+        // run.sample_rate): a step of 1e-300 s would make the distance 0 and the life 0 km.
+        let dt = (t1 - t0) / (rows.max(2) - 1) as f64;
+        let fs = 1.0 / dt;
+        if !(1.0..=1e5).contains(&fs) {
+            return Err(Error::input_at(
+                loads,
+                None,
+                Some("t_s"),
+                format!(
+                    "a time step of {} s is a sample rate of {} Hz, outside the valid range of run.sample_rate [1, 1e5] Hz",
+                    crate::plausibility::fmt_num(dt),
+                    crate::plausibility::fmt_num(fs)
+                ),
+            ));
+        }
         let distance_m = (t1 - t0) * s.run.speed;
         let lives = acc.lives(distance_m);
         crate::plausibility::check_lives("fatigue", &lives, || {

@@ -551,7 +551,7 @@ pub struct FatigueParams {
 impl Default for FatigueParams {
     fn default() -> Self {
         FatigueParams {
-            structure: StructureKind::Frame,
+            structure: StructureKind::Rails,
             locations: None,
             combination: CombinationKind::AbsMaxPrincipal,
             details: DetailLibrary::defaults(),
