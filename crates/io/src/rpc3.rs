@@ -842,10 +842,12 @@ impl Rpc3Reader {
             .and_then(|v| v.checked_mul(nch as u64 * bytes))
             .ok_or_else(|| bad("the header's data size overflows".into()))?;
         let short_len = full_len - (fpg - last_frames.min(fpg)) * ppf * nch as u64 * bytes;
-        let mut group_points = vec![ppg as usize; full_groups as usize];
-        if data_len == full_len {
+        // The sizes are checked against the file before the group table is allocated: a
+        // header claiming 1e10 frames must not allocate for them.
+        let short_last = if data_len == full_len {
+            false
         } else if data_len == short_len && full_groups > 0 {
-            *group_points.last_mut().expect("non-empty") = (last_frames * ppf) as usize;
+            true
         } else {
             return Err(bad(format!(
                 "{data_len} data bytes after the header, expected {full_len} ({frames} frames of {ppf} points in groups of {ppg}, {nch} channels, {bytes}-byte samples){}",
@@ -855,6 +857,10 @@ impl Rpc3Reader {
                     ": extra bytes or a wrong CHANNELS/FRAMES"
                 }
             )));
+        };
+        let mut group_points = vec![ppg as usize; full_groups as usize];
+        if short_last {
+            *group_points.last_mut().expect("non-empty") = (last_frames * ppf) as usize;
         }
         let total = frames * ppf;
         let samples = match get("SAMPLES") {
