@@ -839,6 +839,25 @@ fn abs_interval((lo, hi): (f64, f64)) -> (f64, f64) {
     }
 }
 
+/// A bootstrap interval for the printed summary: `lo<sep>hi`, or a word when it is undefined
+/// (one seed: nothing to resample; the CSV keeps the empty value as NaN).
+fn interval_text(ci: (f64, f64), sep: &str) -> String {
+    if ci.0.is_finite() && ci.1.is_finite() {
+        format!("{:+.4}{sep}{:+.4}", ci.0, ci.1)
+    } else {
+        "n/a (one seed)".to_string()
+    }
+}
+
+/// [`interval_text`] in brackets: `[lo, hi]`.
+fn bracketed(ci: (f64, f64)) -> String {
+    if ci.0.is_finite() && ci.1.is_finite() {
+        format!("[{}]", interval_text(ci, ", "))
+    } else {
+        interval_text(ci, ", ")
+    }
+}
+
 fn verdict(trends: &[Trend], fits: &[HeightFit], seeds: usize) -> Verdict {
     let mut lines = Vec::new();
     let mut linear = !trends.is_empty();
@@ -848,11 +867,10 @@ fn verdict(trends: &[Trend], fits: &[HeightFit], seeds: usize) -> Verdict {
         let ok = t.pearson_life.abs() >= p || (lo <= p && p <= hi);
         linear &= ok;
         lines.push(format!(
-            "{}: r(life, ratio) = {:+.4} (95 % bootstrap {:+.4} .. {:+.4}; single seeds {:+.3} .. {:+.3}), paper {p:.4}: {}",
+            "{}: r(life, ratio) = {:+.4} (95 % bootstrap {}; single seeds {:+.3} .. {:+.3}), paper {p:.4}: {}",
             t.group,
             t.pearson_life,
-            t.pearson_life_ci95.0,
-            t.pearson_life_ci95.1,
+            interval_text(t.pearson_life_ci95, " .. "),
             t.single_seed_range.0,
             t.single_seed_range.1,
             if ok { "consistent" } else { "not consistent" }
@@ -943,14 +961,12 @@ impl std::fmt::Display for StudyResult {
             for t in &self.trends {
                 writeln!(
                     f,
-                    "  {}: r(life) = {:+.4} [{:+.4}, {:+.4}], r(log10 life) = {:+.4} [{:+.4}, {:+.4}]{}",
+                    "  {}: r(life) = {:+.4} {}, r(log10 life) = {:+.4} {}{}",
                     t.group,
                     t.pearson_life,
-                    t.pearson_life_ci95.0,
-                    t.pearson_life_ci95.1,
+                    bracketed(t.pearson_life_ci95),
                     t.pearson_log_life,
-                    t.pearson_log_life_ci95.0,
-                    t.pearson_log_life_ci95.1,
+                    bracketed(t.pearson_log_life_ci95),
                     t.paper_r
                         .map_or(String::new(), |p| format!(", paper {p:.4}"))
                 )?;
