@@ -887,7 +887,13 @@ fn verdict(trends: &[Trend], fits: &[HeightFit], seeds: usize) -> Verdict {
         0,
         format!(
             "claim 1, life linear in the boss-length ratio with |r| = 0.96-0.99: {} on {seeds} seed(s) per case ({sign}; |r| counts as consistent when it reaches the paper's or the paper's lies in the bootstrap interval of |r|)",
-            if linear { "HOLDS" } else { "DOES NOT HOLD" }
+            if trends.iter().all(|t| t.paper_r.is_none()) {
+                "CANNOT BE JUDGED on this grid (no height of the paper's with a trend over the ratio)"
+            } else if linear {
+                "HOLDS"
+            } else {
+                "DOES NOT HOLD"
+            }
         ),
     );
     let min_log = fits
@@ -903,10 +909,17 @@ fn verdict(trends: &[Trend], fits: &[HeightFit], seeds: usize) -> Verdict {
         .map(|f| f.exponential.r2)
         .fold(f64::INFINITY, f64::min);
     let logarithmic = !fits.is_empty() && min_log >= 0.95;
-    lines.push(format!(
-        "claim 2, life logarithmic in H (life = a + b ln H): {}: R^2 >= {min_log:.4} over the ratios (criterion R^2 >= 0.95); power law log10 life = a + b log10 H: R^2 >= {min_pow:.4}; exponential log10 life = a + b H: R^2 >= {min_exp:.4}",
-        if logarithmic { "HOLDS" } else { "DOES NOT HOLD" }
-    ));
+    if fits.is_empty() {
+        lines.push(
+            "claim 2, life logarithmic in H (life = a + b ln H): CANNOT BE JUDGED on this grid (it needs several heights at a ratio)"
+                .to_string(),
+        );
+    } else {
+        lines.push(format!(
+            "claim 2, life logarithmic in H (life = a + b ln H): {}: R^2 >= {min_log:.4} over the ratios (criterion R^2 >= 0.95); power law log10 life = a + b log10 H: R^2 >= {min_pow:.4}; exponential log10 life = a + b H: R^2 >= {min_exp:.4}",
+            if logarithmic { "HOLDS" } else { "DOES NOT HOLD" }
+        ));
+    }
     for f in fits {
         lines.push(format!(
             "  {}: ln fit R^2 {:.4}, power law R^2 {:.4} (exponent {:.3}), exponential R^2 {:.4}",
@@ -940,11 +953,17 @@ impl std::fmt::Display for StudyResult {
             };
             writeln!(
                 f,
-                "{:<52} {:>9.4} {:>9.4}..{:<9.4} {:>9.4} {:>11.4e}  {} ({:.0} %)",
+                "{:<52} {:>9.4} {:>19} {:>9.4} {:>11.4e}  {} ({:.0} %)",
                 label,
                 c.mean_log10_life,
-                c.ci95_low_log10_life,
-                c.ci95_high_log10_life,
+                if c.ci95_low_log10_life.is_finite() && c.ci95_high_log10_life.is_finite() {
+                    format!(
+                        "{:.4}..{:.4}",
+                        c.ci95_low_log10_life, c.ci95_high_log10_life
+                    )
+                } else {
+                    "n/a (one seed)".to_string()
+                },
                 c.median_log10_life,
                 c.geometric_mean_life_km,
                 c.weakest_region,
