@@ -26,5 +26,5 @@ fn regress_fuzz_findings_are_refused_with_exit_code_2() {
             assert!(!outcome.message.is_empty(), "{}", file.display());
         }
     }
-    assert!(replayed >= 19, "only {replayed} inputs replayed");
+    assert!(replayed >= 20, "only {replayed} inputs replayed");
 }

@@ -777,7 +777,7 @@ impl Scenario {
 
     /// Parses and validates scenario text; `origin` names it in messages.
     pub fn from_toml(text: &str, origin: &str) -> Result<Scenario> {
-        let raw: RawScenario = toml::from_str(text).map_err(|e| {
+        let syntax = |e: toml::de::Error| {
             let (line, column) = e
                 .span()
                 .map(|s| line_col(text, s.start))
@@ -788,7 +788,12 @@ impl Scenario {
                 column,
                 message: e.message().trim_end().to_string(),
             }
-        })?;
+        };
+        let raw: RawScenario = toml::from_str(text).map_err(syntax)?;
+        // The range checks read the text as a TOML table; a text that the typed parse takes but
+        // a table cannot hold (an integer beyond i64, read into an f64 field) would escape
+        // them, so it is refused here (a fuzz finding: such a section length looped).
+        text.parse::<toml::Table>().map_err(syntax)?;
         let source = Source {
             origin: origin.to_string(),
             text: text.to_string(),
