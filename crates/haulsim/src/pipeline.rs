@@ -513,19 +513,7 @@ impl Pipeline {
         // The time step must be one the simulation could have written (the range of
         // run.sample_rate): a step of 1e-300 s would make the distance 0 and the life 0 km.
         let dt = (t1 - t0) / (rows.max(2) - 1) as f64;
-        let fs = 1.0 / dt;
-        if !(1.0..=1e5).contains(&fs) {
-            return Err(Error::input_at(
-                loads,
-                None,
-                Some("t_s"),
-                format!(
-                    "a time step of {} s is a sample rate of {} Hz, outside the valid range of run.sample_rate [1, 1e5] Hz",
-                    crate::plausibility::fmt_num(dt),
-                    crate::plausibility::fmt_num(fs)
-                ),
-            ));
-        }
+        crate::plausibility::check_time_step(loads, dt)?;
         let distance_m = (t1 - t0) * s.run.speed;
         let lives = acc.lives(distance_m);
         crate::plausibility::check_lives("fatigue", &lives, || {

@@ -600,6 +600,25 @@ pub fn check_toml_text(text: &str) -> Result<(), Violation> {
     }
 }
 
+/// The time step of a time-history input [s] checked against the range of `run.sample_rate`
+/// (a step the simulation could have written): an input error on column `t_s` of `path`.
+pub(crate) fn check_time_step(path: &std::path::Path, dt: f64) -> crate::Result<()> {
+    let fs = 1.0 / dt;
+    if (1.0..=1e5).contains(&fs) {
+        return Ok(());
+    }
+    Err(crate::Error::input_at(
+        path,
+        None,
+        Some("t_s"),
+        format!(
+            "a time step of {} s is a sample rate of {} Hz, outside the valid range of run.sample_rate [1, 1e5] Hz",
+            fmt_num(dt),
+            fmt_num(fs)
+        ),
+    ))
+}
+
 // ---------------------------------------------------------------------------------------------
 // Data-file columns
 

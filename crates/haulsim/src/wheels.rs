@@ -5,7 +5,7 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::sink::{Column, Schema};
 use road::{RoadError, WheelChunk, WheelInputStream};
 
@@ -44,19 +44,7 @@ impl WheelTable {
         )?;
         let t = table.column("t_s", path)?;
         let dt = (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64;
-        let fs = 1.0 / dt;
-        if !(1.0..=1e5).contains(&fs) {
-            return Err(Error::input_at(
-                path,
-                None,
-                Some("t_s"),
-                format!(
-                    "a time step of {} s is a sample rate of {} Hz, outside the valid range of run.sample_rate [1, 1e5] Hz",
-                    crate::plausibility::fmt_num(dt),
-                    crate::plausibility::fmt_num(fs)
-                ),
-            ));
-        }
+        crate::plausibility::check_time_step(path, dt)?;
         let mut q = vec![[0.0; 6]; t.len()];
         for w in 0..6 {
             let c = table.column(&format!("q{}_m", w + 1), path)?;
