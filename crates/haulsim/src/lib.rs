@@ -97,7 +97,7 @@ pub use life::{
 pub use loads::{BEARING_NAMES, LOAD_COLUMNS, loads_schema, static_value};
 pub use modes_stage::{ModesReport, OUTPUT_NAMES, OutputMatrices};
 pub use output::{Manifest, OutputDir, write_file_atomic};
-pub use pipeline::{OutputEstimate, Pipeline, RunResult, RunSinks, WheelInput};
+pub use pipeline::{OutputEstimate, Pipeline, RoadMemory, RunResult, RunSinks, WheelInput};
 pub use progress::{NoProgress, Progress};
 pub use provenance::{Provenance, Summary};
 pub use psd_stage::{PSD_CHANNELS, PsdAccumulator, PsdResult, PsdSummary};

@@ -11,14 +11,18 @@ use crate::life::{DamageResult, FatigueSettings, LifeAccumulator, scenario_table
 use crate::modes_stage::{ModesReport, modes_report};
 use crate::progress::{NoProgress, Progress};
 use crate::psd_stage::{PsdAccumulator, PsdResult, psd_bosses};
-use crate::road_stage::{RoadReport, axle_layout, read_profile, road_report, write_grid};
+use crate::road_stage::{
+    RoadReport, RoadShape, axle_layout, held_rows, read_profile, road_report, streamed_rows,
+};
 use crate::scenario::{FileFormat, Scenario};
 use crate::sim_stage::{SimReport, simulate_pass};
 use crate::sink::{Chunk, Column, RecordSink, Schema};
 use crate::stress::LocationTable;
 use crate::study_stage::StudyRow;
 use crate::wheels::{CHUNK, WheelSource, WheelTable};
-use road::{BossParams, ProfileRoad, RoadSource, SourceRoad, WheelInputStream, run_extent};
+use road::{
+    BossParams, ProfileRoad, RoadSource, SourceGridStream, SourceRoad, WheelInputStream, run_extent,
+};
 use vehicle::{StaticLoads, TruckModel};
 
 /// What a simulation drives over.
@@ -90,6 +94,29 @@ impl OutputEstimate {
     }
 }
 
+/// Whether `run` and `road` hold the road in memory or stream it.
+///
+/// Held, the random tracks are generated once and shared by every stage of the pipeline
+/// (128 bytes per grid point); streamed, each pass generates the tiles it needs (two tiles
+/// alive, memory independent of the road's length) and the road is generated once per pass.
+/// The results are the same bit for bit.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum RoadMemory {
+    /// Held up to [`RoadMemory::HELD_MAX_POINTS`] grid points, streamed beyond.
+    #[default]
+    Auto,
+    /// Always held in memory.
+    Held,
+    /// Always streamed.
+    Streamed,
+}
+
+impl RoadMemory {
+    /// Largest grid `Auto` holds in memory: 2^19 points (26 km at the default 0.05 m
+    /// spacing, about 67 MB of nodes and grid) [-].
+    pub const HELD_MAX_POINTS: usize = 1 << 19;
+}
+
 /// A scenario with its truck model and road, built once and shared by the stages.
 ///
 /// ```no_run
@@ -108,6 +135,7 @@ pub struct Pipeline {
     source: RoadSource,
     road: OnceLock<Arc<SourceRoad>>,
     road_generations: AtomicUsize,
+    road_memory: RoadMemory,
     frame: OnceLock<crate::frame_stage::FrameAnalysis>,
 }
 
@@ -151,8 +179,86 @@ impl Pipeline {
             source,
             road: OnceLock::new(),
             road_generations: AtomicUsize::new(0),
+            road_memory: RoadMemory::Auto,
             frame: OnceLock::new(),
         })
+    }
+
+    /// Chooses whether `run` and `road` hold the road in memory or stream it (the default:
+    /// [`RoadMemory::Auto`]).
+    pub fn with_road_memory(mut self, mode: RoadMemory) -> Pipeline {
+        self.road_memory = mode;
+        self
+    }
+
+    /// Whether `run` and `road` stream the road (by [`RoadMemory`] and the grid size).
+    pub fn streams_road(&self) -> bool {
+        match self.road_memory {
+            RoadMemory::Held => false,
+            RoadMemory::Streamed => true,
+            RoadMemory::Auto => {
+                self.road.get().is_none()
+                    && self.source.length() / self.scenario.road.spacing
+                        > RoadMemory::HELD_MAX_POINTS as f64
+            }
+        }
+    }
+
+    /// The wheel inputs with `bosses` over the road, streamed (two tiles alive) or over the
+    /// road held in memory by [`Pipeline::streams_road`].
+    fn pass_wheels(&self, bosses: &BossParams) -> Result<WheelSource<'_>> {
+        if !self.streams_road() {
+            return self.road_wheels(self.road()?, bosses);
+        }
+        let s = &self.scenario;
+        let source = match &self.source {
+            RoadSource::Random(p) => RoadSource::Random(road::RoadParams {
+                bosses: *bosses,
+                ..*p
+            }),
+            RoadSource::Profile(r) => RoadSource::Profile(ProfileRoad {
+                params: road::RoadParams {
+                    bosses: *bosses,
+                    ..r.params
+                },
+                ..r.clone()
+            }),
+        };
+        let w =
+            WheelInputStream::from_source(&source, s.run.speed, s.run.sample_rate, axle_layout(s))
+                .map_err(|e| s.road_error(e))?;
+        Ok(WheelSource::Stream(Box::new(w.with_angles(false))))
+    }
+
+    /// The road report (and the grid into `grid`) in one pass over the road, streamed or
+    /// held by [`Pipeline::streams_road`].
+    fn report_road(
+        &self,
+        grid: Option<&mut dyn RecordSink>,
+        samples: usize,
+        distance: f64,
+    ) -> Result<RoadReport> {
+        let s = &self.scenario;
+        if self.streams_road() {
+            let stream = SourceGridStream::new(&self.source).map_err(|e| s.road_error(e))?;
+            let layout = stream.boss_layout().clone();
+            let shape = RoadShape {
+                rows: stream.rows(),
+                spacing: stream.spacing(),
+                length: stream.length(),
+                bosses: &layout,
+            };
+            road_report(s, &shape, streamed_rows(stream), grid, samples, distance)
+        } else {
+            let road = self.road()?;
+            let shape = RoadShape {
+                rows: road.grid_row_count(),
+                spacing: road.grid_spacing(),
+                length: road.length(),
+                bosses: road.boss_layout(),
+            };
+            road_report(s, &shape, held_rows(road), grid, samples, distance)
+        }
     }
 
     /// What the truck drives on: the random road of `[road]`, or the measured profile with
@@ -317,15 +423,11 @@ impl Pipeline {
         self.check_work(crate::plausibility::Stage::Road {
             files: grid.is_some() || wheels.is_some(),
         })?;
-        let road = self.road()?;
         let s = &self.scenario;
-        let mut rw = self.road_wheels(road, &s.road.bosses)?;
+        let mut rw = self.pass_wheels(&s.road.bosses)?;
         let samples = rw.samples();
         let distance = s.run.speed * ((samples - 1) as f64 / s.run.sample_rate);
-        let report = road_report(s, road, samples, distance)?;
-        if let Some(g) = grid {
-            write_grid(road, g)?;
-        }
+        let report = self.report_road(grid, samples, distance)?;
         if let Some(w) = wheels {
             let schema = crate::wheels::wheel_schema(s.run.sample_rate);
             w.begin(&schema)?;
@@ -409,14 +511,10 @@ impl Pipeline {
     }
 
     /// One pass over the generated road with `bosses`, PSDs only.
-    fn psd_pass(
-        &self,
-        road: &Arc<SourceRoad>,
-        bosses: &BossParams,
-    ) -> Result<Vec<signal::Spectrum>> {
+    fn psd_pass(&self, bosses: &BossParams) -> Result<Vec<signal::Spectrum>> {
         let s = &self.scenario;
         let mut acc = PsdAccumulator::new(s.run.sample_rate)?;
-        let source = self.road_wheels(road, bosses)?;
+        let source = self.pass_wheels(bosses)?;
         simulate_pass(
             s,
             &self.model,
@@ -434,12 +532,11 @@ impl Pipeline {
     /// long-waved road, both on the same random tracks (generated once), in parallel.
     pub fn psd(&self, _progress: &dyn Progress) -> Result<PsdResult> {
         self.check_work(crate::plausibility::Stage::Psd)?;
-        let road = self.road()?;
+        if !self.streams_road() {
+            self.road()?;
+        }
         let (class_b, long_b) = psd_bosses(&self.scenario);
-        let (a, b) = rayon::join(
-            || self.psd_pass(road, &class_b),
-            || self.psd_pass(road, &long_b),
-        );
+        let (a, b) = rayon::join(|| self.psd_pass(&class_b), || self.psd_pass(&long_b));
         Ok(PsdResult::new(&long_b, a?, b?))
     }
 
@@ -544,14 +641,10 @@ impl Pipeline {
             wheel_inputs,
             road: road_sink,
         } = sinks;
-        let road = self.road()?;
-        let main = self.road_wheels(road, &s.road.bosses)?;
+        let main = self.pass_wheels(&s.road.bosses)?;
         let samples = main.samples();
         let distance = s.run.speed * ((samples - 1) as f64 / s.run.sample_rate);
-        let road_report = road_report(s, road, samples, distance)?;
-        if let Some(g) = road_sink {
-            write_grid(road, g)?;
-        }
+        let road_report = self.report_road(road_sink, samples, distance)?;
         let (class_b, long_b) = psd_bosses(s);
         let has_bosses = s.road.bosses.height > 0.0 && s.road.bosses.ratio > 0.0;
         let other_bosses = if has_bosses { class_b } else { long_b };
@@ -581,7 +674,7 @@ impl Pipeline {
         };
         let (sim, other) = if parallel {
             std::thread::scope(|scope| {
-                let other = scope.spawn(|| self.psd_pass(road, &other_bosses));
+                let other = scope.spawn(|| self.psd_pass(&other_bosses));
                 let sim = main_pass(&mut loads, &mut life, &mut psd, wheel_inputs);
                 let other = other
                     .join()
@@ -590,7 +683,7 @@ impl Pipeline {
             })
         } else {
             let sim = main_pass(&mut loads, &mut life, &mut psd, wheel_inputs);
-            (sim, self.psd_pass(road, &other_bosses))
+            (sim, self.psd_pass(&other_bosses))
         };
         let sim = sim?;
         let other = other?;

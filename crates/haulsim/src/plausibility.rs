@@ -1319,7 +1319,8 @@ impl Scenario {
 /// The work of a stage, for [`estimate`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Stage {
-    /// `road`: the road in memory, its grid and wheel inputs written when `files`.
+    /// `road`: the road (held, or streamed when long), its grid and wheel inputs written
+    /// when `files`.
     Road {
         /// Whether `road.csv` and `wheel_inputs.csv` are written.
         files: bool,
@@ -1329,7 +1330,7 @@ pub enum Stage {
         /// Whether the loads time history is written.
         files: bool,
     },
-    /// `psd`: two passes over the road in memory.
+    /// `psd`: two passes over the road (held, or streamed when long).
     Psd,
     /// `run`: two passes (the scenario's road and the comparison road), files by `[output]`.
     Run,
@@ -1345,12 +1346,21 @@ pub fn estimate(p: &crate::Pipeline, stage: Stage) -> Work {
     let s = p.scenario();
     let n = p.samples() as f64;
     let est = p.output_estimate();
-    let road_mem = in_memory_road(&s.road);
+    // A held road is generated once and shared; a streamed one (long roads, see
+    // `RoadMemory`) keeps two tiles per concurrent pass (two passes in `psd` and `run`).
+    let streamed = p.streams_road();
+    let road_mem = |passes: f64| {
+        if streamed {
+            passes * stream_memory(&s.road)
+        } else {
+            in_memory_road(&s.road)
+        }
+    };
     let (samples, output, memory, what) = match stage {
         Stage::Road { files } => (
             if files { n } else { 0.0 },
             if files { est.road_bytes as f64 } else { 0.0 },
-            road_mem,
+            road_mem(1.0),
             "road",
         ),
         Stage::Simulate { files } => (
@@ -1359,9 +1369,9 @@ pub fn estimate(p: &crate::Pipeline, stage: Stage) -> Work {
             stream_memory(&s.road),
             "simulate",
         ),
-        Stage::Psd => (2.0 * n, 0.0, road_mem, "psd"),
-        Stage::Run => (2.0 * n, est.total() as f64, road_mem, "run"),
-        Stage::Study { cases } => (cases as f64 * n, 0.0, road_mem, "study"),
+        Stage::Psd => (2.0 * n, 0.0, road_mem(2.0), "psd"),
+        Stage::Run => (2.0 * n, est.total() as f64, road_mem(2.0), "run"),
+        Stage::Study { cases } => (cases as f64 * n, 0.0, in_memory_road(&s.road), "study"),
     };
     Work {
         samples,

@@ -8,7 +8,7 @@ use crate::error::{Error, Result};
 use crate::scenario::{RoadProfileSpec, Scenario};
 use crate::sink::{Column, ColumnBuffer, RecordSink, Schema};
 use crate::wheels::CHUNK;
-use road::{AxleLayout, MeasuredProfile, RoadError, SourceRoad};
+use road::{AxleLayout, GridRow, MeasuredProfile, RoadError, SourceRoad};
 
 /// Achieved against target coherence in one band.
 #[derive(Debug, Clone, Serialize)]
@@ -229,40 +229,45 @@ pub fn read_profile(spec: &RoadProfileSpec, track_m: f64) -> Result<MeasuredProf
     })
 }
 
-/// Welch estimates of a road's tracks (without bosses) against the targets.
-fn check_road(scn: &Scenario, left: &[f64], right: &[f64]) -> Result<RoadCheck> {
-    let fs = 1.0 / scn.road.spacing;
-    let cfg = signal::WelchConfig::hann(fs, segment_len(left.len(), scn.road.spacing));
-    let segments = cfg.segments_in(left.len());
-    let e = |e: signal::SignalError| Error::internal_from("road spectrum", e);
-    let mut w = signal::Welch::new(cfg).map_err(e)?;
-    let cross = w.cross(left, right).map_err(e)?;
-    let pl = cross.psd_x();
-    let pr = cross.psd_y();
-    let coh = cross.coherence();
-    let psd_target = pl.freq.iter().map(|&n| scn.road.psd.gd(n)).collect();
-    let msc_target = pl
-        .freq
-        .iter()
-        .map(|&n| scn.road.coherence.target_msc(n, &scn.road.psd))
-        .collect();
-    Ok(RoadCheck {
-        n: pl.freq.clone(),
-        psd_left: pl.density,
-        psd_right: pr.density,
-        msc: coh.density,
-        psd_target,
-        msc_target,
-        segments,
-    })
+/// Running mean and variance (Welford's update: one pass, no cancellation).
+#[derive(Debug, Clone, Copy, Default)]
+struct RunningRms {
+    n: f64,
+    mean: f64,
+    m2: f64,
 }
 
-fn rms(x: &[f64]) -> f64 {
-    if x.is_empty() {
-        return 0.0;
+impl RunningRms {
+    fn push(&mut self, v: f64) {
+        self.n += 1.0;
+        let d = v - self.mean;
+        self.mean += d / self.n;
+        self.m2 += d * (v - self.mean);
     }
-    let m = x.iter().sum::<f64>() / x.len() as f64;
-    (x.iter().map(|v| (v - m) * (v - m)).sum::<f64>() / x.len() as f64).sqrt()
+
+    /// RMS about the mean (population: divided by the count) [unit of the values].
+    fn rms(&self) -> f64 {
+        if self.n > 0.0 {
+            (self.m2 / self.n).max(0.0).sqrt()
+        } else {
+            0.0
+        }
+    }
+}
+
+/// The grid rows of a road as `(without bosses, total)`, from a road held in memory or
+/// streamed ([`road::SourceGridStream`]): the same rows bit for bit either way.
+pub(crate) type GridRows<'a> =
+    Box<dyn Iterator<Item = std::result::Result<(GridRow, GridRow), RoadError>> + 'a>;
+
+/// The rows of a road held in memory.
+pub(crate) fn held_rows(road: &SourceRoad) -> GridRows<'_> {
+    Box::new(road.base_rows().zip(road.grid_rows()).map(Ok))
+}
+
+/// The rows of a streamed road.
+pub(crate) fn streamed_rows(mut stream: road::SourceGridStream) -> GridRows<'static> {
+    Box::new(std::iter::from_fn(move || stream.next_rows().transpose()))
 }
 
 /// Coherence bands reported in the summary [cycles/m].
@@ -306,17 +311,103 @@ pub fn road_warnings(scn: &Scenario) -> Vec<String> {
     w
 }
 
-/// Statistics and check of `road` (built from the scenario's road source); `wheel_samples`
-/// and `distance_m` describe the run over it.
+/// What [`road_report`] needs to know of a road besides its rows.
+pub(crate) struct RoadShape<'a> {
+    /// Grid rows [-].
+    pub rows: usize,
+    /// Grid spacing [m].
+    pub spacing: f64,
+    /// Road length [m].
+    pub length: f64,
+    /// The bosses.
+    pub bosses: &'a road::BossLayout,
+}
+
+/// Statistics and check of a road (built from the scenario's road source) in one pass over
+/// its grid `rows` (bounded memory: one Welch segment and one chunk), the total profile
+/// streamed into `grid` on the way when given; `wheel_samples` and `distance_m` describe
+/// the run over it.
 pub(crate) fn road_report(
     scn: &Scenario,
-    road: &SourceRoad,
+    shape: &RoadShape<'_>,
+    rows: GridRows<'_>,
+    mut grid: Option<&mut dyn RecordSink>,
     wheel_samples: usize,
     distance_m: f64,
 ) -> Result<RoadReport> {
-    let rows = road.grid_row_count();
-    let (rl, rr): (Vec<f64>, Vec<f64>) = road.base_rows().map(|r| (r.left, r.right)).unzip();
-    let check = check_road(scn, &rl, &rr)?;
+    let fs = 1.0 / shape.spacing;
+    let cfg = signal::WelchConfig::hann(fs, segment_len(shape.rows, scn.road.spacing));
+    let e = |e: signal::SignalError| Error::internal_from("road spectrum", e);
+    let mut welch = signal::CrossWelchStream::new(cfg).map_err(e)?;
+    let span = (3.0 * scn.road.bosses.section_length).min(shape.length);
+    let mut what = match &scn.road_profile {
+        None => "random".to_string(),
+        Some(p) if p.superimpose_random => "profile + random".to_string(),
+        Some(_) => "profile".to_string(),
+    };
+    if shape.bosses.count() > 0 {
+        what.push_str(" + bosses");
+    }
+    let mut preview = ProfilePreview {
+        what,
+        ..ProfilePreview::default()
+    };
+    if let Some(g) = grid.as_deref_mut() {
+        g.begin(&road_schema(shape.spacing))?;
+    }
+    let (mut rms_l, mut rms_r) = (RunningRms::default(), RunningRms::default());
+    let (mut bl, mut br) = (Vec::with_capacity(CHUNK), Vec::with_capacity(CHUNK));
+    let mut buf = ColumnBuffer::new(5, CHUNK);
+    let mut start = 0u64;
+    let mut rows = rows.peekable();
+    while rows.peek().is_some() {
+        bl.clear();
+        br.clear();
+        buf.clear();
+        buf.start = start;
+        for row in rows.by_ref().take(CHUNK) {
+            let (base, r) = row.map_err(|e| scn.road_error(e))?;
+            bl.push(base.left);
+            br.push(base.right);
+            rms_l.push(base.left);
+            rms_r.push(base.right);
+            if r.x <= span {
+                preview.x.push(r.x);
+                preview.left.push(r.left);
+                preview.right.push(r.right);
+            }
+            if grid.is_some() {
+                buf.push_row(&[r.x, r.left, r.right, r.left_slope, r.right_slope]);
+            }
+        }
+        welch.push(&bl, &br).map_err(e)?;
+        if let Some(g) = grid.as_deref_mut() {
+            g.chunk(&buf.chunk())?;
+        }
+        start += bl.len() as u64;
+    }
+    if let Some(g) = grid {
+        g.finish()?;
+    }
+    let cross = welch.finish().map_err(e)?;
+    let pl = cross.psd_x();
+    let pr = cross.psd_y();
+    let coh = cross.coherence();
+    let psd_target = pl.freq.iter().map(|&n| scn.road.psd.gd(n)).collect();
+    let msc_target = pl
+        .freq
+        .iter()
+        .map(|&n| scn.road.coherence.target_msc(n, &scn.road.psd))
+        .collect();
+    let check = RoadCheck {
+        n: pl.freq.clone(),
+        psd_left: pl.density,
+        psd_right: pr.density,
+        msc: coh.density,
+        psd_target,
+        msc_target,
+        segments: welch.segments(),
+    };
     let coherence = COHERENCE_BANDS
         .iter()
         .filter_map(|&(lo, hi)| {
@@ -335,35 +426,17 @@ pub(crate) fn road_report(
             })
         })
         .collect();
-    let span = (3.0 * scn.road.bosses.section_length).min(road.length());
-    let mut what = match &scn.road_profile {
-        None => "random".to_string(),
-        Some(p) if p.superimpose_random => "profile + random".to_string(),
-        Some(_) => "profile".to_string(),
-    };
-    if road.boss_layout().count() > 0 {
-        what.push_str(" + bosses");
-    }
-    let mut preview = ProfilePreview {
-        what,
-        ..ProfilePreview::default()
-    };
-    for r in road.grid_rows().take_while(|r| r.x <= span) {
-        preview.x.push(r.x);
-        preview.left.push(r.left);
-        preview.right.push(r.right);
-    }
     Ok(RoadReport {
         stats: RoadStats {
-            length_m: road.length(),
-            points: rows,
-            rms_left_m: rms(&rl),
-            rms_right_m: rms(&rr),
+            length_m: shape.length,
+            points: shape.rows,
+            rms_left_m: rms_l.rms(),
+            rms_right_m: rms_r.rms(),
             rms_band_m: scn.road.psd.band_variance().sqrt(),
             coherence,
-            boss_count: road.boss_layout().count(),
+            boss_count: shape.bosses.count(),
             boss_ratio_target: scn.road.bosses.ratio,
-            boss_ratio_achieved: road.boss_layout().achieved_ratio(),
+            boss_ratio_achieved: shape.bosses.achieved_ratio(),
             wheel_samples,
             distance_m,
             coherence_segments: check.segments,
@@ -388,22 +461,4 @@ pub fn road_schema(spacing: f64) -> Schema {
     );
     s.spacing_m = Some(spacing);
     s
-}
-
-/// Streams the road grid (total profile) into `sink`.
-pub(crate) fn write_grid(road: &SourceRoad, sink: &mut dyn RecordSink) -> Result<()> {
-    sink.begin(&road_schema(road.grid_spacing()))?;
-    let mut buf = ColumnBuffer::new(5, CHUNK);
-    let mut start = 0u64;
-    let mut rows = road.grid_rows().peekable();
-    while rows.peek().is_some() {
-        buf.clear();
-        buf.start = start;
-        for r in rows.by_ref().take(CHUNK) {
-            buf.push_row(&[r.x, r.left, r.right, r.left_slope, r.right_slope]);
-        }
-        sink.chunk(&buf.chunk())?;
-        start += buf.len() as u64;
-    }
-    sink.finish()
 }

@@ -694,10 +694,6 @@ impl ColumnBuffer {
         }
     }
 
-    pub fn len(&self) -> usize {
-        self.cols.first().map_or(0, |c| c.len())
-    }
-
     /// Appends row-major rows (column `j` of every row to column buffer `j`).
     pub fn push_rows<const C: usize>(&mut self, rows: &[[f64; C]]) {
         for (j, c) in self.cols.iter_mut().enumerate().take(C) {

@@ -146,3 +146,52 @@ fn streamed_lives_equal_lives_from_the_written_loads() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A run over a streamed road (generated tile by tile in each pass, bounded memory) gives
+/// the same results bit for bit as a run over the road held in memory: same road report,
+/// loads statistics, PSDs and damage; the streamed run never holds the road.
+#[test]
+fn streamed_and_held_roads_give_identical_runs() {
+    let text = "[road]\nlength = 400.0\nseed = 3\n[fatigue]\nstructure = \"rails\"\n";
+    let run = |mode: haulsim::RoadMemory| {
+        let p = Pipeline::new(Scenario::from_toml(text, "test").unwrap())
+            .unwrap()
+            .with_road_memory(mode);
+        let mut grid = Recorder::default();
+        let r = p
+            .run(
+                RunSinks {
+                    loads: vec![],
+                    wheel_inputs: None,
+                    road: Some(&mut grid),
+                },
+                &NoProgress,
+            )
+            .unwrap();
+        (r, grid.next_row, p.road_generations(), p.streams_road())
+    };
+    let (held, held_rows, held_gen, held_streams) = run(haulsim::RoadMemory::Held);
+    let (streamed, streamed_rows, streamed_gen, streams) = run(haulsim::RoadMemory::Streamed);
+    assert!(!held_streams && streams);
+    assert_eq!((held_gen, streamed_gen), (1, 0));
+    assert_eq!(held_rows, streamed_rows);
+    assert_eq!(
+        format!("{:?}", held.road.stats),
+        format!("{:?}", streamed.road.stats)
+    );
+    assert_eq!(held.road.check.psd_left, streamed.road.check.psd_left);
+    assert_eq!(held.road.check.msc, streamed.road.check.msc);
+    assert_eq!(held.road.preview.left, streamed.road.preview.left);
+    assert_eq!(
+        format!("{:?}", held.simulation.channels),
+        format!("{:?}", streamed.simulation.channels)
+    );
+    for c in 0..3 {
+        assert_eq!(held.psd.class[c].density, streamed.psd.class[c].density);
+        assert_eq!(held.psd.long[c].density, streamed.psd.long[c].density);
+    }
+    assert_eq!(held.damage.lives.len(), streamed.damage.lives.len());
+    for (a, b) in held.damage.lives.iter().zip(&streamed.damage.lives) {
+        assert_eq!(a.damage.to_bits(), b.damage.to_bits(), "{}", a.location);
+    }
+}

@@ -112,7 +112,7 @@ pub use error::RoadError;
 pub use profile::{MeasuredProfile, ProfileInterpolation};
 pub use psd::{IsoPsd, PsdConvention, RoadClass};
 pub use road::{GridRow, Road, RoadGrid, RoadGridStream, RoadParams};
-pub use source::{ProfileRoad, RoadSource, SourceRoad};
+pub use source::{ProfileRoad, RoadSource, SourceGridStream, SourceRoad};
 pub use tiles::Tiling;
 pub use wheels::{AxleLayout, WheelChunk, WheelInputStream, run_extent};
 

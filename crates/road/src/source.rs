@@ -348,3 +348,142 @@ impl SourceRoad {
         }]
     }
 }
+
+/// The grid rows of a road source streamed with bounded memory: the random part generated
+/// tile by tile (two tiles alive, as [`crate::WheelInputStream`] does), a profile evaluated
+/// from its shared samples. Each step gives the row without bosses and the total row, equal
+/// bit for bit to [`SourceRoad::base_rows`] and [`SourceRoad::grid_rows`] of the same source.
+///
+/// ```
+/// use road::{RoadParams, RoadSource, SourceGridStream, SourceRoad};
+/// let source = RoadSource::Random(RoadParams { length: 100.0, ..RoadParams::default() });
+/// let held = SourceRoad::new(&source)?;
+/// let mut stream = SourceGridStream::new(&source)?;
+/// for row in held.grid_rows() {
+///     let (_, total) = stream.next_rows()?.expect("as many rows as the held road");
+///     assert_eq!(total, row);
+/// }
+/// assert!(stream.next_rows()?.is_none());
+/// # Ok::<(), road::RoadError>(())
+/// ```
+pub struct SourceGridStream {
+    cache: Option<crate::tiles::TileCache>,
+    profile: Option<Arc<MeasuredProfile>>,
+    bosses: BossLayout,
+    length: f64,
+    spacing: f64,
+    rows: usize,
+    next: usize,
+}
+
+impl std::fmt::Debug for SourceGridStream {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SourceGridStream")
+            .field("rows", &self.rows)
+            .field("next", &self.next)
+            .finish_non_exhaustive()
+    }
+}
+
+impl SourceGridStream {
+    /// A stream over the grid of `source` with the default tiling of its random part (the
+    /// tiling of [`SourceRoad::new`]).
+    pub fn new(source: &RoadSource) -> Result<SourceGridStream, RoadError> {
+        source.validate()?;
+        let random = source.random_params();
+        let tiling = random.map(|p| p.tiling()).unwrap_or(Tiling {
+            tile_points: Tiling::MIN_TILE_POINTS,
+            overlap: 0.0,
+        });
+        let length = source.length();
+        let spacing = match source {
+            RoadSource::Random(p) => p.spacing,
+            RoadSource::Profile(r) => r.params.spacing,
+        };
+        crate::error::positive("road.spacing", spacing)?;
+        let (cache, max) = match random {
+            Some(p) => {
+                let n = p.n_intervals();
+                let layout = crate::tiles::GridLayout::new(n, p.spacing, &tiling, 0)?;
+                (
+                    Some(crate::tiles::TileCache::new(
+                        &p.psd,
+                        &p.coherence,
+                        p.seed,
+                        layout,
+                    )?),
+                    n,
+                )
+            }
+            None => (None, usize::MAX - 1),
+        };
+        Ok(SourceGridStream {
+            cache,
+            profile: source.profile().cloned(),
+            bosses: BossLayout::new(&source.bosses(), length)?,
+            length,
+            spacing,
+            rows: rows_over(length, spacing, max),
+            next: 0,
+        })
+    }
+
+    /// Number of grid rows `x_j = j dx` inside `[0, length]` [-].
+    pub fn rows(&self) -> usize {
+        self.rows
+    }
+
+    /// Road length [m].
+    pub fn length(&self) -> f64 {
+        self.length
+    }
+
+    /// Spacing of the grid rows [m].
+    pub fn spacing(&self) -> f64 {
+        self.spacing
+    }
+
+    /// The bosses.
+    pub fn boss_layout(&self) -> &BossLayout {
+        &self.bosses
+    }
+
+    /// The next row as `(without bosses, total)`; `None` after the last.
+    pub fn next_rows(&mut self) -> Result<Option<(GridRow, GridRow)>, RoadError> {
+        if self.next >= self.rows {
+            return Ok(None);
+        }
+        let j = self.next;
+        let x = j as f64 * self.spacing;
+        let node = match self.cache.as_mut() {
+            Some(c) => Some(c.node(j)?),
+            None => None,
+        };
+        self.next += 1;
+        let p = self.profile.as_ref().map(|p| p.eval_pair(x));
+        let [(l, dl), (r, dr)] = match (p, node) {
+            (Some(p), Some(n)) => [
+                (p[0].0 + n[0], p[0].1 + n[2]),
+                (p[1].0 + n[1], p[1].1 + n[3]),
+            ],
+            (Some(p), None) => p,
+            (None, Some(n)) => [(n[0], n[2]), (n[1], n[3])],
+            (None, None) => [(0.0, 0.0); 2],
+        };
+        let base = GridRow {
+            x,
+            left: l,
+            right: r,
+            left_slope: dl,
+            right_slope: dr,
+        };
+        let mut total = base;
+        let (bl, dbl) = self.bosses.eval(Track::Left, x);
+        let (br, dbr) = self.bosses.eval(Track::Right, x);
+        total.left += bl;
+        total.right += br;
+        total.left_slope += dbl;
+        total.right_slope += dbr;
+        Ok(Some((base, total)))
+    }
+}
