@@ -149,10 +149,12 @@ fn streamed_lives_equal_lives_from_the_written_loads() {
 
 /// A run over a streamed road (generated tile by tile in each pass, bounded memory) gives
 /// the same results bit for bit as a run over the road held in memory: same road report,
-/// loads statistics, PSDs and damage; the streamed run never holds the road.
+/// loads statistics, PSDs and damage; the streamed run never holds the road. 14 km is three
+/// tiles of the default tiling (2^17 points of 0.05 m), so the crossfades are crossed.
 #[test]
 fn streamed_and_held_roads_give_identical_runs() {
-    let text = "[road]\nlength = 400.0\nseed = 3\n[fatigue]\nstructure = \"rails\"\n";
+    let text = "[road]\nlength = 14000.0\nseed = 3\n[run]\nspeed = 10.0\nsample_rate = 130.0\n\
+                [fatigue]\nstructure = \"rails\"\n";
     let run = |mode: haulsim::RoadMemory| {
         let p = Pipeline::new(Scenario::from_toml(text, "test").unwrap())
             .unwrap()
@@ -175,6 +177,7 @@ fn streamed_and_held_roads_give_identical_runs() {
     assert!(!held_streams && streams);
     assert_eq!((held_gen, streamed_gen), (1, 0));
     assert_eq!(held_rows, streamed_rows);
+    assert_eq!(held_rows, 280_001);
     assert_eq!(
         format!("{:?}", held.road.stats),
         format!("{:?}", streamed.road.stats)
