@@ -307,7 +307,12 @@ fn sink_for(
     name: &str,
     format: FileFormat,
 ) -> Result<Option<Box<dyn RecordSink>>, Error> {
-    haulsim::format_sink(&out.path(name), format, haulsim::file_metadata(scn, name))
+    haulsim::format_sink(
+        &out.path(name),
+        format,
+        haulsim::file_metadata(scn, name),
+        &scn.output.parquet_options(),
+    )
 }
 
 fn caption(cmd: &str, scn: &Scenario) -> String {

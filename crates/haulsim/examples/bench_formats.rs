@@ -6,8 +6,10 @@
 //! - `parquet`: [`haulsim::TableFileSink`] with the default options (`loads.parquet`:
 //!   lossless DOUBLE columns, PLAIN, the default codec), what `time_histories = "parquet"`
 //!   writes;
-//! - `parquet_bss30`: the opt-in lossy options of `haulsim-io` (`significant_bits = 30`,
-//!   relative error <= 4.7e-10, with `BYTE_STREAM_SPLIT`), for the size;
+//! - `csv9`: the CSV haulsim wrote before its exact writer (`{v:.8e}`, 9 significant digits,
+//!   relative error <= 5e-9), replicated here, the baseline of the size target;
+//! - `parquet_bits27`: `[output] parquet_bits = 27` (relative error <= 3.7e-9, as precise as
+//!   `csv9`, with `BYTE_STREAM_SPLIT`), through the options `run` uses;
 //! - `rpc3`: [`haulsim::TableFileSink`] to `loads.rsp` (16-bit, two passes over a spool).
 //!
 //! ```text
@@ -50,6 +52,37 @@ impl RecordSink for Collect {
     }
 }
 
+/// The CSV of haulsim's first writer: every value as `{v:.8e}` (9 significant digits),
+/// contact flags as integers.
+fn write_csv9(c: &Collect, path: &std::path::Path) -> Res<()> {
+    use std::io::Write;
+    let schema = c.schema.as_ref().expect("collected");
+    let mut f = std::io::BufWriter::new(std::fs::File::create(path)?);
+    writeln!(f, "{}", schema.names().join(","))?;
+    let flags: Vec<bool> = schema
+        .columns
+        .iter()
+        .map(|col| col.name.starts_with("contact"))
+        .collect();
+    let mut line = String::new();
+    for i in 0..c.cols[0].len() {
+        line.clear();
+        for (k, col) in c.cols.iter().enumerate() {
+            if k > 0 {
+                line.push(',');
+            }
+            if flags[k] {
+                line.push_str(&format!("{}", col[i] as i64));
+            } else {
+                line.push_str(&format!("{:.8e}", col[i]));
+            }
+        }
+        writeln!(f, "{line}")?;
+    }
+    f.flush()?;
+    Ok(())
+}
+
 /// Streams the collected history into `sink` in chunks of 4096 rows (as the pipeline does).
 fn replay(c: &Collect, sink: &mut dyn RecordSink) -> haulsim::Result<()> {
     let schema = c.schema.as_ref().expect("collected");
@@ -85,12 +118,10 @@ fn main() -> Res<()> {
     p.simulate(WheelInput::ScenarioRoad, &mut [&mut c], &NoProgress)?;
     let rows = c.cols[0].len();
     let meta = haulsim::file_metadata(p.scenario(), "loads");
+    let mut rounded = p.scenario().output.clone();
+    rounded.parquet_bits = 27;
     let lossy = haulsim::haulsim_io::WriteOptions {
-        parquet: haulsim::haulsim_io::ParquetOptions {
-            significant_bits: Some(30),
-            byte_stream_split: true,
-            ..Default::default()
-        },
+        parquet: rounded.parquet_options(),
         ..Default::default()
     };
     let mut result = serde_json::Map::new();
@@ -99,8 +130,9 @@ fn main() -> Res<()> {
     result.insert("km".into(), km.into());
     for (name, file, options) in [
         ("csv", "loads.csv", None),
+        ("csv9", "loads_9digits.csv", None),
         ("parquet", "loads.parquet", Some(Default::default())),
-        ("parquet_bss30", "loads_bss30.parquet", Some(lossy)),
+        ("parquet_bits27", "loads_bits27.parquet", Some(lossy)),
         ("rpc3", "loads.rsp", Some(Default::default())),
     ] {
         let path = out.join(file);
@@ -108,6 +140,7 @@ fn main() -> Res<()> {
         for _ in 0..repeats.max(1) {
             let t0 = Instant::now();
             match &options {
+                None if name == "csv9" => write_csv9(&c, &path)?,
                 None => replay(&c, &mut haulsim::CsvSink::create(&path)?)?,
                 Some(o) => replay(&c, &mut TableFileSink::new(&path, meta.clone(), o.clone())?)?,
             }

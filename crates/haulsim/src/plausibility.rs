@@ -168,7 +168,7 @@ const FRONT: [Range; 6] = axle_ranges!("front", "front");
 const MIDDLE: [Range; 6] = axle_ranges!("middle", "middle");
 const REAR: [Range; 6] = axle_ranges!("rear", "rear");
 
-const BASE: [Range; 39] = [
+const BASE: [Range; 40] = [
     // [road]
     Range {
         key: "road.length",
@@ -476,6 +476,14 @@ const BASE: [Range; 39] = [
         max: 1e15,
         unit: "-",
         reason: "0 = no cut-off; otherwise above fatigue.sn.knee_cycles (EN 1993-1-9: 1e8)",
+    },
+    Range {
+        key: "output.parquet_bits",
+        min: 1.0,
+        min_exclusive: false,
+        max: 52.0,
+        unit: "-",
+        reason: "fraction bits of an f64 kept in Parquet time histories: 52 = exact; 27 (relative error 3.7e-9) is as precise as a CSV of 9 significant digits; below about 20 bits (1e-6) the rounding shows in the damage",
     },
     Range {
         key: "study.seeds",
@@ -1528,7 +1536,7 @@ mod tests {
 
     #[test]
     fn table_has_unique_keys_and_sane_bounds() {
-        assert_eq!(RANGES.len(), 57);
+        assert_eq!(RANGES.len(), 58);
         for (i, r) in RANGES.iter().enumerate() {
             assert!(!r.key.is_empty(), "entry {i} empty");
             assert!(

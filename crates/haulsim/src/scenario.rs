@@ -191,6 +191,7 @@ struct RawOutput {
     time_histories: Option<String>,
     channels: Option<Vec<String>>,
     road_files: Option<String>,
+    parquet_bits: Option<i64>,
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -638,7 +639,16 @@ pub struct OutputParams {
     pub channels: Vec<String>,
     /// Format of the road grid and the wheel inputs (`road.csv`, `wheel_inputs.csv`).
     pub road_files: FileFormat,
+    /// Fraction bits kept of each value in the Parquet time histories [-]: 52 (the
+    /// default) stores every f64 exactly; fewer round each value to nearest (relative
+    /// error at most 2^-(bits+1)) and write the `BYTE_STREAM_SPLIT` encoding, so that the
+    /// zeroed low bytes compress away. 27 bits (3.7e-9) is as precise as a CSV with 9
+    /// significant digits (5e-9).
+    pub parquet_bits: u32,
 }
+
+/// Fraction bits of an f64: `[output] parquet_bits` at this value stores values exactly.
+pub const EXACT_PARQUET_BITS: u32 = 52;
 
 impl Default for OutputParams {
     fn default() -> Self {
@@ -646,11 +656,26 @@ impl Default for OutputParams {
             time_histories: FileFormat::Csv,
             channels: crate::LOAD_COLUMNS.iter().map(|s| s.to_string()).collect(),
             road_files: FileFormat::Csv,
+            parquet_bits: EXACT_PARQUET_BITS,
         }
     }
 }
 
 impl OutputParams {
+    /// The Parquet options of the time histories: Snappy, PLAIN and exact by default;
+    /// rounded to `parquet_bits` with `BYTE_STREAM_SPLIT` when fewer than 52.
+    pub fn parquet_options(&self) -> haulsim_io::ParquetOptions {
+        let d = haulsim_io::ParquetOptions::default();
+        if self.parquet_bits >= EXACT_PARQUET_BITS {
+            return d;
+        }
+        haulsim_io::ParquetOptions {
+            byte_stream_split: true,
+            significant_bits: Some(self.parquet_bits),
+            ..d
+        }
+    }
+
     /// The format of the road grid: that of `road_files`, except that RPC-III (a format of
     /// time histories) writes the grid, a function of distance, as Parquet.
     pub fn grid_format(&self) -> FileFormat {
@@ -1085,6 +1110,7 @@ impl Scenario {
                 time_histories: Some(self.output.time_histories.name().to_string()),
                 channels: Some(self.output.channels.clone()),
                 road_files: Some(self.output.road_files.name().to_string()),
+                parquet_bits: Some(i64::from(self.output.parquet_bits)),
             }),
             study: Some(RawStudy {
                 seeds: Some(self.study.seeds as i64),
@@ -1915,10 +1941,24 @@ fn build_output(raw: RawOutput, ctx: &Ctx) -> Result<OutputParams> {
             OutputParams::channel_list(&list).map_err(|m| ctx.err("output.channels", m))?
         }
     };
+    let parquet_bits = match raw.parquet_bits {
+        None => d.parquet_bits,
+        Some(b) if (1..=i64::from(EXACT_PARQUET_BITS)).contains(&b) => b as u32,
+        Some(b) => {
+            return Err(ctx.err(
+                "output.parquet_bits",
+                format!(
+                    "expected the fraction bits to keep, 1..={EXACT_PARQUET_BITS} \
+                     ({EXACT_PARQUET_BITS} = exact), got {b}"
+                ),
+            ));
+        }
+    };
     Ok(OutputParams {
         time_histories,
         channels,
         road_files,
+        parquet_bits,
     })
 }
 

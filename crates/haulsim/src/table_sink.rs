@@ -142,11 +142,13 @@ pub fn file_metadata(scn: &Scenario, kind: &str) -> haulsim_io::Metadata {
 
 /// A sink writing the time history `stem` (`loads`, `wheel_inputs`, `road`) in `format`
 /// beside `stem`: `stem.csv` through [`CsvSink`], `stem.parquet` / `stem.rsp` through
-/// [`TableFileSink`] with `metadata`; `None` for [`FileFormat::None`].
+/// [`TableFileSink`] with `metadata` and the Parquet options `parquet`
+/// ([`crate::OutputParams::parquet_options`]); `None` for [`FileFormat::None`].
 pub fn format_sink(
     stem: &Path,
     format: FileFormat,
     metadata: haulsim_io::Metadata,
+    parquet: &haulsim_io::ParquetOptions,
 ) -> Result<Option<Box<dyn RecordSink>>> {
     let Some(ext) = format.extension() else {
         return Ok(None);
@@ -157,7 +159,10 @@ pub fn format_sink(
         _ => Box::new(TableFileSink::new(
             &path,
             metadata,
-            haulsim_io::WriteOptions::default(),
+            haulsim_io::WriteOptions {
+                parquet: parquet.clone(),
+                ..haulsim_io::WriteOptions::default()
+            },
         )?),
     }))
 }

@@ -35,6 +35,7 @@ fn run_writing(p: &Pipeline, d: &Path, format: FileFormat) -> haulsim::RunResult
         &d.join("loads"),
         format,
         haulsim::file_metadata(scn, "loads"),
+        &scn.output.parquet_options(),
     )
     .expect("sink")
     .expect("a format that writes");
@@ -42,6 +43,7 @@ fn run_writing(p: &Pipeline, d: &Path, format: FileFormat) -> haulsim::RunResult
         &d.join("wheel_inputs"),
         format,
         haulsim::file_metadata(scn, "wheel_inputs"),
+        &scn.output.parquet_options(),
     )
     .expect("sink")
     .expect("a format that writes");
@@ -388,5 +390,64 @@ fn bad_binary_profiles_exit_2() {
     std::fs::write(d.join("nan.crg"), damaged).unwrap();
     let e = Pipeline::new(profile_scenario(&d.join("nan.crg"), "")).unwrap_err();
     expect_input_error(e, "nan.crg", "NaN");
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+/// `[output] parquet_bits = 27`: every value of the loads file within its rounding bound
+/// 2^-28 (3.7e-9) relative of the exact file's, and the file smaller. The damage of the
+/// weakest location from the rounded loads: each stress range moves by at most about 2 x
+/// 2^-28 of the largest stresses, so the damage (a power 3-5 of the ranges) by at most
+/// about 5 x 2 x 3.7e-9 = 4e-8 relative; asked within 1e-7.
+#[test]
+fn val_parquet_bits_round_within_the_bound() {
+    let d = dir("bits");
+    let exact = Pipeline::new(short()).expect("pipeline");
+    let scn = Scenario::from_toml(
+        "[road]\nlength = 300.0\nseed = 7\n[output]\nparquet_bits = 27\n",
+        "bits.toml",
+    )
+    .expect("scenario");
+    let rounded = Pipeline::new(scn).expect("pipeline");
+    let (de, dr) = (d.join("exact"), d.join("rounded"));
+    std::fs::create_dir_all(&de).unwrap();
+    std::fs::create_dir_all(&dr).unwrap();
+    run_writing(&exact, &de, FileFormat::Parquet);
+    run_writing(&rounded, &dr, FileFormat::Parquet);
+    let (fe, fr) = (de.join("loads.parquet"), dr.join("loads.parquet"));
+    let a = haulsim::read_table_file(&fe, &Default::default()).unwrap();
+    let b = haulsim::read_table_file(&fr, &Default::default()).unwrap();
+    let bound = 2f64.powi(-28);
+    let mut worst = 0f64;
+    for name in a.schema.names() {
+        for (x, y) in a.column(name).unwrap().iter().zip(b.column(name).unwrap()) {
+            let rel = if *x == 0.0 {
+                y.abs()
+            } else {
+                ((x - y) / x).abs()
+            };
+            assert!(rel <= bound, "{name}: {x} vs {y} (rel {rel:e})");
+            worst = worst.max(rel);
+        }
+    }
+    assert!(worst > 0.0, "the values were rounded");
+    let (se, sr) = (
+        std::fs::metadata(&fe).unwrap().len(),
+        std::fs::metadata(&fr).unwrap().len(),
+    );
+    assert!(sr < se, "{sr} vs {se} bytes");
+    let table = exact.location_table().unwrap();
+    let (le, lr) = (
+        exact.fatigue_from_loads(&fe, table.clone()).unwrap(),
+        exact.fatigue_from_loads(&fr, table).unwrap(),
+    );
+    let (we, wr) = (le.weakest().unwrap(), lr.weakest().unwrap());
+    assert_eq!(we.location, wr.location);
+    let rel = (we.damage - wr.damage).abs() / we.damage;
+    assert!(
+        rel < 1e-7,
+        "weakest damage {} vs {} ({rel:e})",
+        we.damage,
+        wr.damage
+    );
     std::fs::remove_dir_all(&d).unwrap();
 }
