@@ -419,6 +419,161 @@ pub fn rows_csv(plan: &StudyPlan, rows: &[StudyRow]) -> String {
     s
 }
 
+/// The type an axis column has in `study.parquet`, from the axis' values over all cases:
+/// INT64 when every value is a TOML integer, DOUBLE when every value is a number, BOOLEAN
+/// when every value is a boolean, otherwise UTF-8 text (the text of `study.csv`).
+fn axis_values_column(plan: &StudyPlan, a: usize, rows: &[StudyRow]) -> haulsim_io::ColumnValues {
+    use haulsim_io::ColumnValues as V;
+    let values: Vec<&toml::Value> = rows
+        .iter()
+        .map(|r| &plan.cases[r.case].axis_values[a])
+        .collect();
+    let all = |f: fn(&toml::Value) -> bool| values.iter().all(|v| f(v));
+    if all(|v| v.is_integer()) {
+        V::Int64(values.iter().filter_map(|v| v.as_integer()).collect())
+    } else if all(|v| v.is_integer() || v.is_float()) {
+        V::Double(
+            values
+                .iter()
+                .map(|v| match v {
+                    toml::Value::Integer(i) => *i as f64,
+                    toml::Value::Float(f) => *f,
+                    _ => f64::NAN,
+                })
+                .collect(),
+        )
+    } else if all(|v| v.is_bool()) {
+        V::Boolean(values.iter().filter_map(|v| v.as_bool()).collect())
+    } else {
+        V::Utf8(values.iter().map(|v| value_text(v)).collect())
+    }
+}
+
+/// The columns of `study.parquet`: those of `study.csv` ([`rows_header`], same names and
+/// order, same values), typed: `case`, `replicate`, `lift_off_events` INT64, `seed` unsigned
+/// INT64, `reference` BOOLEAN, the location and region UTF-8 text, the axes as
+/// [`axis_values_column`] says, every other column DOUBLE (`inf` and `NaN` kept).
+pub fn rows_columns(plan: &StudyPlan, rows: &[StudyRow]) -> Vec<haulsim_io::TypedColumn> {
+    use haulsim_io::{ColumnValues as V, TypedColumn as C};
+    let ints = |f: fn(&StudyRow) -> usize| V::Int64(rows.iter().map(|r| f(r) as i64).collect());
+    let text = |f: fn(&StudyRow) -> &str| V::Utf8(rows.iter().map(|r| f(r).to_string()).collect());
+    let dbl = |f: &dyn Fn(&StudyRow) -> f64| V::Double(rows.iter().map(f).collect());
+    let mut cols = vec![
+        C::new("case", ints(|r| r.case)),
+        C::new(
+            "reference",
+            V::Boolean(rows.iter().map(|r| plan.cases[r.case].reference).collect()),
+        ),
+        C::new("replicate", ints(|r| r.replicate)),
+        C::new("seed", V::UInt64(rows.iter().map(|r| r.seed).collect())),
+    ];
+    for (a, k) in plan.axes.iter().enumerate() {
+        cols.push(C::new(axis_column(k), axis_values_column(plan, a, rows)));
+    }
+    cols.extend([
+        C::new("weakest_location", text(|r| &r.weakest_location)),
+        C::new("weakest_region", text(|r| &r.weakest_region)),
+        C::new("weakest_life_km", dbl(&|r| r.weakest_life_km)),
+        C::new("log10_life_km", dbl(&|r| r.weakest_life_km.log10())),
+        C::new("weakest_damage", dbl(&|r| r.weakest_damage)),
+        C::new("lift_off_events", ints(|r| r.lift_off_events)),
+        C::new("lift_off_share", dbl(&|r| r.lift_off_share)),
+        C::new("min_tire_load_N", dbl(&|r| r.min_tire_load_n)),
+    ]);
+    for (i, c) in PEAK_CHANNELS.iter().enumerate() {
+        cols.push(C::new(format!("peak_{c}"), dbl(&|r| r.peak_n[i])));
+    }
+    cols
+}
+
+/// The footer metadata of `study.parquet`: [`crate::file_metadata`] of the study's base
+/// scenario (kind `study`; nothing of the command line or the shards, so that a merge writes
+/// the unsharded run's bytes) and the columns' units and descriptions.
+fn rows_metadata(plan: &StudyPlan) -> haulsim_io::Metadata {
+    let mut columns = serde_json::Map::new();
+    let mut put = |name: String, unit: &str, description: String| {
+        columns.insert(
+            name,
+            serde_json::json!({"unit": unit, "description": description}),
+        );
+    };
+    put(
+        "case".into(),
+        "-",
+        "case index (0: the reference, when there is one)".into(),
+    );
+    put(
+        "reference".into(),
+        "-",
+        "whether the case is the reference".into(),
+    );
+    put("replicate".into(), "-", "replicate index, 0-based".into());
+    put("seed".into(), "-", "road seed of the job".into());
+    for k in &plan.axes {
+        let unit = crate::plausibility::range_of(k).map_or("", |r| r.unit);
+        put(axis_column(k), unit, format!("the case's value of {k}"));
+    }
+    put(
+        "weakest_location".into(),
+        "",
+        "location with the shortest life".into(),
+    );
+    put("weakest_region".into(), "", "its region".into());
+    put(
+        "weakest_life_km".into(),
+        "km",
+        "its life (inf: no damage)".into(),
+    );
+    put(
+        "log10_life_km".into(),
+        "-",
+        "log10 of the life in km".into(),
+    );
+    put(
+        "weakest_damage".into(),
+        "-",
+        "its damage over the run".into(),
+    );
+    put("lift_off_events".into(), "-", "wheel lift-offs".into());
+    put(
+        "lift_off_share".into(),
+        "-",
+        "largest share of the run time a wheel spent off the ground".into(),
+    );
+    put(
+        "min_tire_load_N".into(),
+        "N",
+        "lowest total tire load".into(),
+    );
+    for c in PEAK_CHANNELS {
+        put(
+            format!("peak_{c}"),
+            "N",
+            format!("peak |dynamic load| of {c}"),
+        );
+    }
+    let mut m = crate::table_sink::file_metadata(&plan.base, "study");
+    m.set(
+        crate::table_sink::COLUMNS_KEY,
+        serde_json::Value::Object(columns).to_string(),
+    );
+    m
+}
+
+/// `study.parquet` ([`rows_columns`] with [`rows_metadata`]) as bytes.
+pub fn rows_parquet(plan: &StudyPlan, rows: &[StudyRow]) -> Result<Vec<u8>> {
+    let mut bytes = Vec::new();
+    haulsim_io::write_columns(
+        &mut bytes,
+        Path::new("study.parquet"),
+        &rows_columns(plan, rows),
+        &rows_metadata(plan),
+        &haulsim_io::ParquetOptions::default(),
+    )
+    .map_err(crate::table_sink::io_error)?;
+    Ok(bytes)
+}
+
 /// Reads rows written by [`rows_csv`] (with the header of [`rows_header`]) from `path`.
 pub fn parse_rows(plan: &StudyPlan, path: &Path) -> Result<Vec<StudyRow>> {
     let text = crate::input::read_text(path, 1 << 30, "a study.csv of a shard", "")?;
@@ -1206,6 +1361,7 @@ pub fn write_study(
         "study.csv",
         (rows_header(plan) + &rows_csv(plan, rows)).as_bytes(),
     )?;
+    out.write("study.parquet", &rows_parquet(plan, rows)?)?;
     out.write("study_summary.csv", r.summary_csv().as_bytes())?;
     out.write("study_trends.csv", r.trends_csv().as_bytes())?;
     let caption = format!("haulsim study: {}", scn.id());

@@ -45,7 +45,10 @@ pub use atomic::{AtomicFile, Destination};
 pub use csv::{CsvReader, CsvWriter, DEFAULT_CHUNK_ROWS};
 pub use error::{IoError, Result, RowRef, SchemaError};
 pub use opencrg::{CrgFormat, CrgGrid, ReferenceLine, WheelTracks, read_crg};
-pub use parquet::{Compression, ParquetOptions, ParquetReader, ParquetWriter, read_parquet};
+pub use parquet::{
+    ColumnValues, Compression, ParquetOptions, ParquetReader, ParquetWriter, TypedColumn,
+    read_parquet, write_columns, write_columns_file,
+};
 pub use read::{
     TableFormat, TimeAxis, Validation, Validator, WriteOptions, create_table_writer, open_table,
     read_table, read_table_checked, write_table,

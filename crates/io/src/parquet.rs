@@ -15,12 +15,19 @@
 //! the names and metadata on open and the values when the last row has been read; other
 //! readers ignore the key.
 //!
+//! [`write_columns`] writes a whole in-memory table of typed columns in the same layout:
+//! DOUBLE (NaN and infinities kept), INT64 (signed, or unsigned through the logical type
+//! `INTEGER(64, false)`), BOOLEAN and UTF-8 text (`BYTE_ARRAY`, logical type `STRING`), all
+//! REQUIRED. Its [`CRC_KEY`] covers numbers and booleans as the f64 values the reader reads
+//! and text as each value's 4-byte little-endian length and UTF-8 bytes.
+//!
 //! The reader takes any flat file whose columns are DOUBLE, FLOAT, INT32, INT64 or BOOLEAN
 //! (converted to f64; INT64 must stay within ±2^53), REQUIRED or OPTIONAL without nulls.
 //! pandas' `__index_level_N__` index columns are skipped. Chunks are streamed: at most
 //! `chunk_rows` rows of every column are decoded at a time, whatever the row-group size.
 
 use std::fs::File;
+use std::ops::Range;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -29,7 +36,7 @@ use parquet::basic::{
     ZstdLevel,
 };
 use parquet::column::reader::ColumnReader;
-use parquet::data_type::DoubleType;
+use parquet::data_type::{BoolType, ByteArray, ByteArrayType, DoubleType, Int64Type};
 use parquet::file::metadata::KeyValue;
 use parquet::file::properties::{EnabledStatistics, WriterProperties, WriterVersion};
 use parquet::file::reader::{FileReader, SerializedFileReader};
@@ -130,6 +137,56 @@ fn pq_err(path: &Path, e: parquet::errors::ParquetError) -> IoError {
     }
 }
 
+/// The writer properties shared by [`ParquetWriter`] and [`write_columns`]: data pages v1,
+/// no dictionary, column-chunk statistics, the codec and row-group size of `options`, the
+/// key-value `metadata` (the caller sets the encoding).
+fn writer_properties(
+    options: &ParquetOptions,
+    metadata: &Metadata,
+    path: &Path,
+) -> Result<parquet::file::properties::WriterPropertiesBuilder> {
+    if options.row_group_rows == 0 {
+        return Err(IoError::usage(path, "row_group_rows must be at least 1"));
+    }
+    if let Some(b) = options.significant_bits
+        && !(1..=52).contains(&b)
+    {
+        return Err(IoError::usage(
+            path,
+            format!("significant_bits {b}: expected 1..=52"),
+        ));
+    }
+    let compression = match options.compression {
+        Compression::None => PqCompression::UNCOMPRESSED,
+        Compression::Snappy => PqCompression::SNAPPY,
+        Compression::Zstd(_) if !cfg!(feature = "zstd") => {
+            return Err(IoError::usage(
+                path,
+                "ZSTD compression needs the `zstd` feature of haulsim-io",
+            ));
+        }
+        Compression::Zstd(l) => PqCompression::ZSTD(
+            ZstdLevel::try_new(l).map_err(|e| IoError::usage(path, e.to_string()))?,
+        ),
+    };
+    let kv: Vec<KeyValue> = metadata
+        .entries()
+        .iter()
+        .map(|(k, v)| KeyValue::new(k.clone(), v.clone()))
+        .collect();
+    Ok(WriterProperties::builder()
+        .set_writer_version(WriterVersion::PARQUET_1_0)
+        .set_dictionary_enabled(false)
+        .set_compression(compression)
+        .set_statistics_enabled(EnabledStatistics::Chunk)
+        .set_max_row_group_row_count(Some(options.row_group_rows))
+        .set_created_by(format!(
+            "haulsim-io {} (parquet-rs)",
+            env!("CARGO_PKG_VERSION")
+        ))
+        .set_key_value_metadata((!kv.is_empty()).then_some(kv)))
+}
+
 /// Streaming Parquet writer (a [`TableSink`]).
 pub struct ParquetWriter<D: Destination + Send> {
     inner: Option<SerializedFileWriter<D>>,
@@ -196,17 +253,6 @@ impl<D: Destination + Send> ParquetWriter<D> {
         options: &ParquetOptions,
         path: &Path,
     ) -> Result<ParquetWriter<D>> {
-        if options.row_group_rows == 0 {
-            return Err(IoError::usage(path, "row_group_rows must be at least 1"));
-        }
-        if let Some(b) = options.significant_bits
-            && !(1..=52).contains(&b)
-        {
-            return Err(IoError::usage(
-                path,
-                format!("significant_bits {b}: expected 1..=52"),
-            ));
-        }
         let fields = schema
             .names()
             .iter()
@@ -222,40 +268,12 @@ impl<D: Destination + Send> ParquetWriter<D> {
             .with_fields(fields)
             .build()
             .map_err(|e| pq_err(path, e))?;
-        let compression = match options.compression {
-            Compression::None => PqCompression::UNCOMPRESSED,
-            Compression::Snappy => PqCompression::SNAPPY,
-            Compression::Zstd(_) if !cfg!(feature = "zstd") => {
-                return Err(IoError::usage(
-                    path,
-                    "ZSTD compression needs the `zstd` feature of haulsim-io",
-                ));
-            }
-            Compression::Zstd(l) => PqCompression::ZSTD(
-                ZstdLevel::try_new(l).map_err(|e| IoError::usage(path, e.to_string()))?,
-            ),
-        };
-        let kv: Vec<KeyValue> = metadata
-            .entries()
-            .iter()
-            .map(|(k, v)| KeyValue::new(k.clone(), v.clone()))
-            .collect();
-        let props = WriterProperties::builder()
-            .set_writer_version(WriterVersion::PARQUET_1_0)
-            .set_dictionary_enabled(false)
+        let props = writer_properties(options, metadata, path)?
             .set_encoding(if options.byte_stream_split {
                 Encoding::BYTE_STREAM_SPLIT
             } else {
                 Encoding::PLAIN
             })
-            .set_compression(compression)
-            .set_statistics_enabled(EnabledStatistics::Chunk)
-            .set_max_row_group_row_count(Some(options.row_group_rows))
-            .set_created_by(format!(
-                "haulsim-io {} (parquet-rs)",
-                env!("CARGO_PKG_VERSION")
-            ))
-            .set_key_value_metadata((!kv.is_empty()).then_some(kv))
             .build();
         let inner = SerializedFileWriter::new(dest, Arc::new(root), Arc::new(props))
             .map_err(|e| pq_err(path, e))?;
@@ -374,6 +392,251 @@ impl<D: Destination + Send> TableSink for ParquetWriter<D> {
         let mut dest = w.into_inner().map_err(|e| pq_err(&self.path, e))?;
         dest.close().map_err(|e| IoError::io(&self.path, e))
     }
+}
+
+/// Values of one column of a typed table ([`write_columns`]).
+#[derive(Debug, Clone, PartialEq)]
+pub enum ColumnValues {
+    /// `REQUIRED DOUBLE`, no logical type. Any f64: NaN and the infinities are stored as
+    /// they are (unlike [`ParquetWriter`], which refuses them).
+    Double(Vec<f64>),
+    /// `REQUIRED INT64`, no logical type (pandas/polars int64, DuckDB BIGINT).
+    Int64(Vec<i64>),
+    /// `REQUIRED INT64` with logical type `INTEGER(64, unsigned)` (pandas uint64, polars
+    /// UInt64, DuckDB UBIGINT).
+    UInt64(Vec<u64>),
+    /// `REQUIRED BOOLEAN`.
+    Boolean(Vec<bool>),
+    /// `REQUIRED BYTE_ARRAY` with logical type `STRING` (UTF-8; pandas object/str, polars
+    /// String, DuckDB VARCHAR).
+    Utf8(Vec<String>),
+}
+
+impl ColumnValues {
+    /// Number of values.
+    pub fn len(&self) -> usize {
+        match self {
+            ColumnValues::Double(v) => v.len(),
+            ColumnValues::Int64(v) => v.len(),
+            ColumnValues::UInt64(v) => v.len(),
+            ColumnValues::Boolean(v) => v.len(),
+            ColumnValues::Utf8(v) => v.len(),
+        }
+    }
+
+    /// Whether there are no values.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    fn physical(&self) -> (PhysicalType, Option<LogicalType>) {
+        match self {
+            ColumnValues::Double(_) => (PhysicalType::DOUBLE, None),
+            ColumnValues::Int64(_) => (PhysicalType::INT64, None),
+            ColumnValues::UInt64(_) => (PhysicalType::INT64, Some(LogicalType::integer(64, false))),
+            ColumnValues::Boolean(_) => (PhysicalType::BOOLEAN, None),
+            ColumnValues::Utf8(_) => (PhysicalType::BYTE_ARRAY, Some(LogicalType::String)),
+        }
+    }
+
+    /// Feeds rows `r` to the column's [`CRC_KEY`] hasher: numbers and booleans as the f64
+    /// values [`ParquetReader`] reads (so that it checks files without text columns),
+    /// text as a 4-byte little-endian length and the UTF-8 bytes of each value.
+    fn crc_update(&self, h: &mut crc32fast::Hasher, r: Range<usize>) {
+        let as_f64 = |h: &mut crc32fast::Hasher, it: &mut dyn Iterator<Item = f64>| {
+            for v in it {
+                h.update(&v.to_le_bytes());
+            }
+        };
+        match self {
+            ColumnValues::Double(v) => crc_update(h, &v[r]),
+            ColumnValues::Int64(v) => as_f64(h, &mut v[r].iter().map(|x| *x as f64)),
+            ColumnValues::UInt64(v) => as_f64(h, &mut v[r].iter().map(|x| *x as f64)),
+            ColumnValues::Boolean(v) => {
+                as_f64(h, &mut v[r].iter().map(|x| f64::from(u8::from(*x))))
+            }
+            ColumnValues::Utf8(v) => {
+                for s in &v[r] {
+                    h.update(&(s.len() as u32).to_le_bytes());
+                    h.update(s.as_bytes());
+                }
+            }
+        }
+    }
+}
+
+/// A named column of a typed table ([`write_columns`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TypedColumn {
+    /// Column name (the rules of [`Schema`]: unique, non-empty, no commas, quotes or
+    /// control characters).
+    pub name: String,
+    /// Its values.
+    pub values: ColumnValues,
+}
+
+impl TypedColumn {
+    /// A column `name` of `values`.
+    pub fn new(name: impl Into<String>, values: ColumnValues) -> TypedColumn {
+        TypedColumn {
+            name: name.into(),
+            values,
+        }
+    }
+}
+
+/// Writes a whole in-memory table of typed columns (f64, integers, booleans, UTF-8 text)
+/// into `dest` as one Parquet file with the `metadata` in its footer; `path` names the file
+/// in errors. The file is laid out as [`ParquetWriter`]'s (data pages v1, no dictionary,
+/// column-chunk statistics, `options`' codec and row groups; `byte_stream_split` and
+/// `significant_bits` apply to the DOUBLE columns, `significant_bits` to their finite
+/// values only) and carries the [`CRC_KEY`] footer key. [`ParquetReader`] reads such a file
+/// when it has no text column; every other reader reads it as it is.
+///
+/// Errors: no column, invalid or duplicate names ([`IoError::Schema`]), columns of unequal
+/// length or bad `options` ([`IoError::Usage`]), a failed write ([`IoError::Io`]).
+pub fn write_columns<D: Destination + Send>(
+    dest: D,
+    path: &Path,
+    columns: &[TypedColumn],
+    metadata: &Metadata,
+    options: &ParquetOptions,
+) -> Result<()> {
+    let schema = Schema::new(columns.iter().map(|c| c.name.clone()))
+        .map_err(|e| IoError::schema(path, e))?;
+    let rows = columns.first().map_or(0, |c| c.values.len());
+    if let Some(c) = columns.iter().find(|c| c.values.len() != rows) {
+        return Err(IoError::usage(
+            path,
+            format!(
+                "column `{}` has {} values, column `{}` {rows}",
+                c.name,
+                c.values.len(),
+                columns[0].name
+            ),
+        ));
+    }
+    let mut props = writer_properties(options, metadata, path)?.set_encoding(Encoding::PLAIN);
+    let mut fields = Vec::with_capacity(columns.len());
+    for c in columns {
+        let (physical, logical) = c.values.physical();
+        if options.byte_stream_split && physical == PhysicalType::DOUBLE {
+            props = props.set_column_encoding(
+                parquet::schema::types::ColumnPath::from(c.name.as_str()),
+                Encoding::BYTE_STREAM_SPLIT,
+            );
+        }
+        fields.push(Arc::new(
+            Type::primitive_type_builder(&c.name, physical)
+                .with_repetition(Repetition::REQUIRED)
+                .with_logical_type(logical)
+                .build()
+                .map_err(|e| pq_err(path, e))?,
+        ));
+    }
+    let root = Type::group_type_builder("schema")
+        .with_fields(fields)
+        .build()
+        .map_err(|e| pq_err(path, e))?;
+    let mut w = SerializedFileWriter::new(dest, Arc::new(root), Arc::new(props.build()))
+        .map_err(|e| pq_err(path, e))?;
+    let keep = options.significant_bits.filter(|&b| b < 52);
+    let rounded: Vec<Option<Vec<f64>>> = columns
+        .iter()
+        .map(|c| match (&c.values, keep) {
+            (ColumnValues::Double(v), Some(b)) => Some(
+                v.iter()
+                    .map(|x| {
+                        if x.is_finite() {
+                            round_fraction_bits(*x, b)
+                        } else {
+                            *x
+                        }
+                    })
+                    .collect(),
+            ),
+            _ => None,
+        })
+        .collect();
+    let mut crc: Vec<crc32fast::Hasher> = schema.names().iter().map(|n| crc_named(n)).collect();
+    let mut start = 0;
+    while start < rows {
+        let end = (start + options.row_group_rows).min(rows);
+        let mut rg = w.next_row_group().map_err(|e| pq_err(path, e))?;
+        for ((c, h), r) in columns.iter().zip(&mut crc).zip(&rounded) {
+            let mut col = rg
+                .next_column()
+                .map_err(|e| pq_err(path, e))?
+                .ok_or_else(|| IoError::usage(path, "fewer Parquet columns than columns"))?;
+            let written = match (&c.values, r) {
+                (_, Some(v)) => {
+                    crc_update(h, &v[start..end]);
+                    col.typed::<DoubleType>()
+                        .write_batch(&v[start..end], None, None)
+                }
+                (ColumnValues::Double(v), None) => {
+                    c.values.crc_update(h, start..end);
+                    col.typed::<DoubleType>()
+                        .write_batch(&v[start..end], None, None)
+                }
+                (ColumnValues::Int64(v), None) => {
+                    c.values.crc_update(h, start..end);
+                    col.typed::<Int64Type>()
+                        .write_batch(&v[start..end], None, None)
+                }
+                (ColumnValues::UInt64(v), None) => {
+                    c.values.crc_update(h, start..end);
+                    // INT64 holds the bits; the logical type says they are unsigned.
+                    let bits: Vec<i64> = v[start..end].iter().map(|x| *x as i64).collect();
+                    col.typed::<Int64Type>().write_batch(&bits, None, None)
+                }
+                (ColumnValues::Boolean(v), None) => {
+                    c.values.crc_update(h, start..end);
+                    col.typed::<BoolType>()
+                        .write_batch(&v[start..end], None, None)
+                }
+                (ColumnValues::Utf8(v), None) => {
+                    c.values.crc_update(h, start..end);
+                    let bytes: Vec<ByteArray> = v[start..end]
+                        .iter()
+                        .map(|s| ByteArray::from(s.as_str()))
+                        .collect();
+                    col.typed::<ByteArrayType>().write_batch(&bytes, None, None)
+                }
+            };
+            written.map_err(|e| pq_err(path, e))?;
+            col.close().map_err(|e| pq_err(path, e))?;
+        }
+        rg.close().map_err(|e| pq_err(path, e))?;
+        start = end;
+    }
+    let mut sums: Vec<String> = crc
+        .into_iter()
+        .map(|h| format!("{:08x}", h.finalize()))
+        .collect();
+    sums.push(format!(
+        "{:08x}",
+        crc_metadata(
+            metadata
+                .entries()
+                .iter()
+                .map(|(k, v)| (k.as_str(), v.as_str()))
+        )
+    ));
+    w.append_key_value_metadata(KeyValue::new(CRC_KEY.to_string(), sums.join(",")));
+    let mut dest = w.into_inner().map_err(|e| pq_err(path, e))?;
+    dest.close().map_err(|e| IoError::io(path, e))
+}
+
+/// [`write_columns`] into the file `path`, under a temporary name until it is complete
+/// (see [`AtomicFile`]).
+pub fn write_columns_file(
+    path: &Path,
+    columns: &[TypedColumn],
+    metadata: &Metadata,
+    options: &ParquetOptions,
+) -> Result<()> {
+    write_columns(AtomicFile::create(path)?, path, columns, metadata, options)
 }
 
 /// How a file column becomes f64.
