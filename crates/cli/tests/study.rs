@@ -1,4 +1,5 @@
-//! `haulsim study` on tiny grids: shards merged byte for byte into the unsharded run (also
+//! `haulsim study` on tiny grids: `study.parquet` holding `study.csv`'s values, shards merged
+//! byte for byte into the unsharded run (also
 //! through scripts/slurm_study.sh and across thread counts), `--set`, and bad input (exit 2,
 //! naming the key or the directory, nothing written).
 
@@ -44,8 +45,9 @@ fn write(dir: &Path, name: &str, s: &str) -> PathBuf {
 /// 7 cases (the reference and 2 heights x 3 ratios) x 2 seeds on a 120 m road: 14 short jobs.
 const TINY: &str = "[road]\nlength = 120.0\nseed = 11\n\n[study]\nseeds = 2\naxes = { \"road.bosses.height\" = [0.04, 0.12], \"road.bosses.ratio\" = [0.06, 0.12, 0.24] }\n";
 
-const FILES: [&str; 6] = [
+const FILES: [&str; 7] = [
     "study.csv",
+    "study.parquet",
     "study_summary.csv",
     "study_trends.csv",
     "study.png",
@@ -75,6 +77,81 @@ fn same_files(a: &Path, b: &Path) {
     assert_eq!(study(a), study(b), "summary.json's study");
 }
 
+/// `study.parquet` in `dir` holds the columns of `study.csv` in its order, typed, with the
+/// same values, and the scenario's provenance in its footer.
+fn parquet_matches_csv(dir: &Path) {
+    use parquet::file::reader::{FileReader, SerializedFileReader};
+    use parquet::record::Field;
+    let mut csv = csv::Reader::from_path(dir.join("study.csv")).unwrap();
+    let header: Vec<String> = csv.headers().unwrap().iter().map(String::from).collect();
+    let records: Vec<csv::StringRecord> = csv.records().map(|r| r.unwrap()).collect();
+    let pq =
+        SerializedFileReader::new(std::fs::File::open(dir.join("study.parquet")).unwrap()).unwrap();
+    let fmd = pq.metadata().file_metadata();
+    let names: Vec<&str> = fmd
+        .schema_descr()
+        .columns()
+        .iter()
+        .map(|c| c.name())
+        .collect();
+    assert_eq!(names, header, "the columns of study.csv, in order");
+    let kv = |k: &str| {
+        fmd.key_value_metadata()
+            .unwrap()
+            .iter()
+            .find(|e| e.key == k)
+            .and_then(|e| e.value.clone())
+    };
+    assert_eq!(kv("haulsim.kind").as_deref(), Some("study"));
+    let toml = std::fs::read_to_string(dir.join("scenario.toml")).unwrap();
+    assert_eq!(kv("haulsim.scenario_toml").as_deref(), Some(toml.as_str()));
+    assert!(kv("haulsim.scenario_sha256").is_some());
+    let rows: Vec<parquet::record::Row> =
+        pq.get_row_iter(None).unwrap().map(|r| r.unwrap()).collect();
+    assert_eq!(rows.len(), records.len());
+    for (i, (row, rec)) in rows.iter().zip(&records).enumerate() {
+        for (j, (name, field)) in row.get_column_iter().enumerate() {
+            let text = &rec[j];
+            let same = match field {
+                Field::Long(v) => text == v.to_string(),
+                Field::ULong(v) => text == v.to_string(),
+                Field::Bool(v) => text == v.to_string(),
+                Field::Str(v) => text == v.as_str(),
+                Field::Double(v) => {
+                    let t: f64 = text.parse().unwrap();
+                    t.to_bits() == v.to_bits() || (t.is_nan() && v.is_nan())
+                }
+                other => panic!("{name}: unexpected type {other:?}"),
+            };
+            assert!(same, "row {i}, {name}: parquet {field:?}, csv {text:?}");
+        }
+    }
+    let types: Vec<(&str, String)> = names
+        .iter()
+        .copied()
+        .zip(rows[0].get_column_iter().map(|(_, f)| {
+            format!("{f:?}")
+                .split('(')
+                .next()
+                .unwrap_or_default()
+                .to_string()
+        }))
+        .collect();
+    for (n, t) in [
+        ("case", "Long"),
+        ("reference", "Bool"),
+        ("seed", "ULong"),
+        ("road.bosses.height_m", "Double"),
+        ("weakest_location", "Str"),
+        ("weakest_region", "Str"),
+        ("weakest_life_km", "Double"),
+        ("lift_off_events", "Long"),
+        ("peak_FSA_N", "Double"),
+    ] {
+        assert!(types.contains(&(n, t.to_string())), "{n}: {t} in {types:?}");
+    }
+}
+
 #[test]
 fn regress_study_shards_merge_into_the_unsharded_files_byte_for_byte() {
     let d = tempfile::tempdir().unwrap();
@@ -90,6 +167,7 @@ fn regress_study_shards_merge_into_the_unsharded_files_byte_for_byte() {
     // Column order: the axes in the order written, the first slowest.
     let second: Vec<&str> = csv.lines().nth(3).unwrap().split(',').collect();
     assert_eq!(&second[..6], &["1", "false", "0", "11", "0.04", "0.06"]);
+    parquet_matches_csv(&w.join("whole"));
     // 3 uneven shards (14 jobs: 4 + 5 + 5) on 2 threads, merged in another order.
     for i in 1..=3 {
         let o = haulsim_env(

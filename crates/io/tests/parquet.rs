@@ -395,3 +395,179 @@ fn val_reads_pandas_files() {
         e => panic!("{e}"),
     }
 }
+
+/// Typed columns (`write_columns`): DOUBLE with NaN and infinities, INT64, unsigned INT64,
+/// BOOLEAN and UTF-8 text, over several row groups, read back value for value through the
+/// parquet crate's own reader with the types other readers see; a file without text
+/// columns also through `read_parquet`, its CRC-32s checked.
+#[test]
+fn typed_columns_round_trip_through_the_parquet_reader() {
+    use haulsim_io::{ColumnValues as V, TypedColumn, write_columns_file};
+    use parquet::basic::{LogicalType, Type as Physical};
+    use parquet::file::reader::{FileReader, SerializedFileReader};
+    use parquet::record::RowAccessor;
+    let dir = TempDir::new("pq-typed");
+    let text: Vec<String> = [
+        "WLS",
+        "",
+        "mid-span, left \"side\"",
+        "Längsträger ≥ 2",
+        "a\nb",
+        "x",
+        "tail",
+    ]
+    .map(String::from)
+    .to_vec();
+    let n = text.len();
+    let dbl = vec![
+        1.5,
+        f64::INFINITY,
+        f64::NAN,
+        -0.0,
+        1e-300,
+        f64::NEG_INFINITY,
+        2.0,
+    ];
+    let i64s: Vec<i64> = vec![0, -1, i64::MIN, i64::MAX, 42, 7, 3];
+    let u64s: Vec<u64> = vec![0, 1, u64::MAX, 1 << 63, 11, 12, 13];
+    let bools = vec![true, false, false, true, true, false, true];
+    let cols = vec![
+        TypedColumn::new("case", V::Int64(i64s.clone())),
+        TypedColumn::new("seed", V::UInt64(u64s.clone())),
+        TypedColumn::new("reference", V::Boolean(bools.clone())),
+        TypedColumn::new("weakest_location", V::Utf8(text.clone())),
+        TypedColumn::new("weakest_life_km", V::Double(dbl.clone())),
+    ];
+    let meta = Metadata::new().with("haulsim.kind", "study");
+    let opts = ParquetOptions {
+        row_group_rows: 3,
+        ..ParquetOptions::default()
+    };
+    let p = dir.join("typed.parquet");
+    write_columns_file(&p, &cols, &meta, &opts).unwrap();
+    let r = SerializedFileReader::new(std::fs::File::open(&p).unwrap()).unwrap();
+    let md = r.metadata();
+    assert_eq!(md.file_metadata().num_rows(), n as i64);
+    assert_eq!(md.num_row_groups(), 3, "3 + 3 + 1 rows");
+    let types: Vec<(String, Physical, Option<LogicalType>, i16)> = md
+        .file_metadata()
+        .schema_descr()
+        .columns()
+        .iter()
+        .map(|c| {
+            (
+                c.name().to_string(),
+                c.physical_type(),
+                c.logical_type_ref().cloned(),
+                c.max_def_level(),
+            )
+        })
+        .collect();
+    assert_eq!(
+        types,
+        vec![
+            ("case".into(), Physical::INT64, None, 0),
+            (
+                "seed".into(),
+                Physical::INT64,
+                Some(LogicalType::integer(64, false)),
+                0
+            ),
+            ("reference".into(), Physical::BOOLEAN, None, 0),
+            (
+                "weakest_location".into(),
+                Physical::BYTE_ARRAY,
+                Some(LogicalType::String),
+                0
+            ),
+            ("weakest_life_km".into(), Physical::DOUBLE, None, 0),
+        ]
+    );
+    let kv: Vec<(String, String)> = md
+        .file_metadata()
+        .key_value_metadata()
+        .unwrap()
+        .iter()
+        .map(|k| (k.key.clone(), k.value.clone().unwrap_or_default()))
+        .collect();
+    assert_eq!(kv[0], ("haulsim.kind".into(), "study".into()));
+    assert_eq!(kv[1].0, haulsim_io::parquet::CRC_KEY);
+    assert_eq!(kv[1].1.split(',').count(), cols.len() + 1);
+    let rows: Vec<parquet::record::Row> =
+        r.get_row_iter(None).unwrap().map(|r| r.unwrap()).collect();
+    assert_eq!(rows.len(), n);
+    for (i, row) in rows.iter().enumerate() {
+        assert_eq!(row.get_long(0).unwrap(), i64s[i]);
+        assert_eq!(row.get_ulong(1).unwrap(), u64s[i]);
+        assert_eq!(row.get_bool(2).unwrap(), bools[i]);
+        assert_eq!(row.get_string(3).unwrap(), &text[i]);
+        assert_eq!(
+            row.get_double(4).unwrap().to_bits(),
+            dbl[i].to_bits(),
+            "row {i}"
+        );
+    }
+    // Without text columns (and with exact f64 integers) the crate's reader reads the file
+    // and its CRC-32s match.
+    let numeric = vec![
+        TypedColumn::new("case", V::Int64(vec![0, -3, 1 << 52])),
+        TypedColumn::new("seed", V::UInt64(vec![0, 11, 1 << 53])),
+        TypedColumn::new("reference", V::Boolean(vec![true, false, true])),
+        TypedColumn::new("life_km", V::Double(vec![1.5, 2.5e6, -7.0])),
+    ];
+    let q = dir.join("numeric.parquet");
+    write_columns_file(&q, &numeric, &meta, &ParquetOptions::default()).unwrap();
+    let t = read_parquet(&q).unwrap();
+    assert_eq!(t.column("case"), Some(&[0.0, -3.0, 2f64.powi(52)][..]));
+    assert_eq!(t.column("seed"), Some(&[0.0, 11.0, 2f64.powi(53)][..]));
+    assert_eq!(t.column("reference"), Some(&[1.0, 0.0, 1.0][..]));
+    assert_eq!(t.column("life_km"), Some(&[1.5, 2.5e6, -7.0][..]));
+    assert_eq!(t.metadata.get("haulsim.kind"), Some("study"));
+    // A text column is refused by name by the f64 reader.
+    let e = read_parquet(&p).unwrap_err();
+    assert!(
+        matches!(&e, IoError::ColumnType { column, .. } if column == "weakest_location"),
+        "{e}"
+    );
+}
+
+/// Bad typed tables are refused before anything is written, leaving no file (not even a
+/// temporary) behind: no column, duplicate or invalid names, unequal lengths.
+#[test]
+fn typed_columns_bad_input_writes_nothing() {
+    use haulsim_io::{ColumnValues as V, TypedColumn, write_columns_file};
+    let dir = TempDir::new("pq-typed-bad");
+    let p = dir.join("bad.parquet");
+    let meta = Metadata::new();
+    let opts = ParquetOptions::default();
+    let e = write_columns_file(&p, &[], &meta, &opts).unwrap_err();
+    assert!(matches!(e, IoError::Schema { .. }), "{e}");
+    let dup = [
+        TypedColumn::new("a", V::Int64(vec![1])),
+        TypedColumn::new("a", V::Double(vec![1.0])),
+    ];
+    let e = write_columns_file(&p, &dup, &meta, &opts).unwrap_err();
+    assert!(matches!(e, IoError::Schema { .. }), "{e}");
+    assert!(e.to_string().contains('a'), "{e}");
+    let ragged = [
+        TypedColumn::new("a", V::Int64(vec![1, 2])),
+        TypedColumn::new("b", V::Utf8(vec!["x".into()])),
+    ];
+    let e = write_columns_file(&p, &ragged, &meta, &opts).unwrap_err();
+    assert!(matches!(e, IoError::Usage { .. }), "{e}");
+    assert!(e.to_string().contains("`b`"), "{e}");
+    let zero = ParquetOptions {
+        row_group_rows: 0,
+        ..ParquetOptions::default()
+    };
+    let one = [TypedColumn::new("a", V::Int64(vec![1]))];
+    assert!(matches!(
+        write_columns_file(&p, &one, &meta, &zero).unwrap_err(),
+        IoError::Usage { .. }
+    ));
+    assert_eq!(
+        std::fs::read_dir(&dir.0).unwrap().count(),
+        0,
+        "no file and no temporary left"
+    );
+}
