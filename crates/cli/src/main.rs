@@ -164,7 +164,7 @@ enum Command {
         #[arg(long, default_value = "haulsim-out")]
         out: PathBuf,
     },
-    /// The study of [study] (default: the paper's Fig. 9, 4 heights x 4 ratios + the random road alone, 10 seeds): study.csv, study_summary.csv, study.png, report.html.
+    /// The study of [study] (default: the paper's Fig. 9, 4 heights x 4 ratios + the random road alone, 10 seeds): study.csv, study.parquet, study_summary.csv, study.png, report.html.
     Study {
         /// Scenario file (TOML) with its [study] grid; the embedded default when absent.
         #[arg(long)]
