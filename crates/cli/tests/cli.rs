@@ -575,6 +575,7 @@ fn val_study_reproduces_the_papers_trends_on_a_short_road() {
         assert!(life("0.04", r) < reference, "ratio {r}");
     }
     for f in [
+        "study.parquet",
         "study.png",
         "study.svg",
         "study_summary.csv",
