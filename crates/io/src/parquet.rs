@@ -81,6 +81,9 @@ pub struct ParquetOptions {
     /// more precise than 9 significant decimal digits (error ≤ 5e-9); with
     /// `byte_stream_split` the zeroed low bytes then compress away.
     pub significant_bits: Option<u32>,
+    /// With `significant_bits`: keep the first column (the time or position axis, `t_s` or
+    /// `x_m`, whose uniform step readers check) exact. Default true.
+    pub exact_axis: bool,
 }
 
 /// `v` rounded to `keep` fraction bits (ties to even); `v` itself when rounding would
@@ -106,6 +109,7 @@ impl Default for ParquetOptions {
             compression: Compression::Snappy,
             byte_stream_split: false,
             significant_bits: None,
+            exact_axis: true,
         }
     }
 }
@@ -198,6 +202,7 @@ pub struct ParquetWriter<D: Destination + Send> {
     crc: Vec<crc32fast::Hasher>,
     meta_crc: u32,
     keep_bits: Option<u32>,
+    exact_axis: bool,
 }
 
 /// A hasher that has seen `name` and a NUL byte.
@@ -289,6 +294,7 @@ impl<D: Destination + Send> ParquetWriter<D> {
             rows: 0,
             crc,
             keep_bits: options.significant_bits.filter(|&b| b < 52),
+            exact_axis: options.exact_axis,
             meta_crc: crc_metadata(
                 metadata
                     .entries()
@@ -313,7 +319,8 @@ impl<D: Destination + Send> ParquetWriter<D> {
             .as_mut()
             .ok_or_else(|| IoError::usage(path, "write after finish"))?;
         if let Some(b) = self.keep_bits {
-            for c in 0..self.group.ncols() {
+            let first = usize::from(self.exact_axis);
+            for c in first..self.group.ncols() {
                 for v in self.group.column_mut(c) {
                     *v = round_fraction_bits(*v, b);
                 }

@@ -50,6 +50,7 @@ fn regress_round_trip_bit_exact_every_codec() {
                 compression: comp,
                 byte_stream_split: bss,
                 significant_bits: None,
+                exact_axis: true,
             };
             write(&p, &schema, &data, &opts);
             let r = ParquetReader::open(&p).unwrap();
@@ -89,7 +90,11 @@ fn val_significant_bits_bound() {
     write(&p, &schema, &data, &opts);
     let t = read_parquet(&p).unwrap();
     let mut worst = 0.0f64;
-    for c in 0..schema.len() {
+    // The first column (the axis) is kept exact.
+    for (a, x) in t.data.column(0).iter().zip(data.column(0)) {
+        assert_eq!(a.to_bits(), x.to_bits());
+    }
+    for c in 1..schema.len() {
         for (a, x) in t.data.column(c).iter().zip(data.column(c)) {
             assert_eq!(
                 a.to_bits(),
