@@ -143,6 +143,50 @@ pub trait StressState: Copy {
     }
 }
 
+/// Magnitudes whose squares (and the sum of two of them) stay finite and normal:
+/// `(1e-150, 1e150)`, or zero \[Pa\]. Stresses of structures lie far inside.
+pub const SQUARE_SAFE: (f64, f64) = (1e-150, 1e150);
+
+/// Whether `x` is zero or its magnitude lies in [`SQUARE_SAFE`].
+#[inline(always)]
+pub(crate) fn square_safe(x: f64) -> bool {
+    let a = x.abs();
+    a == 0.0 || (a > SQUARE_SAFE.0 && a < SQUARE_SAFE.1)
+}
+
+/// `√(d² + t²)`: directly when both are [`square_safe`], else `d.hypot(t)`.
+#[inline(always)]
+pub(crate) fn radius_of(d: f64, t: f64) -> f64 {
+    if square_safe(d) && square_safe(t) {
+        (d * d + t * t).sqrt()
+    } else {
+        d.hypot(t)
+    }
+}
+
+/// `sigma[i]` ← the abs-max principal stress of the beam state `(sigma[i], tau[i])`, bit
+/// for bit `PlaneStress::beam(sigma[i], tau[i]).abs_max_principal()`; when every value is
+/// [`square_safe`] (always, for real stresses) by a loop without branches or calls, which
+/// the compiler vectorises.
+pub(crate) fn beam_abs_max_principal_in_place(sigma: &mut [f64], tau: &[f64]) {
+    let safe = sigma.iter().zip(tau).fold(true, |ok, (&s, &t)| {
+        ok & square_safe(0.5 * s) & square_safe(t)
+    });
+    if safe {
+        for (s, &t) in sigma.iter_mut().zip(tau) {
+            // The terms of `abs_max_principal` with syy = 0: c = σ/2, d = σ/2.
+            let c = 0.5 * (*s + 0.0);
+            let d = 0.5 * (*s - 0.0);
+            let r = (d * d + t * t).sqrt();
+            *s = if c >= 0.0 { c + r } else { c - r };
+        }
+    } else {
+        for (s, &t) in sigma.iter_mut().zip(tau) {
+            *s = PlaneStress::beam(*s, t).abs_max_principal();
+        }
+    }
+}
+
 impl PlaneStress {
     /// A plane stress state from its components \[Pa\].
     pub const fn new(sxx: f64, syy: f64, sxy: f64) -> Self {
@@ -168,9 +212,14 @@ impl PlaneStress {
     }
 
     /// Mohr's circle radius, the in-plane maximum shear stress `√(((σxx−σyy)/2)² + τxy²)` \[Pa\].
+    ///
+    /// `√(d² + τ²)` directly (within 1.5 ulp, and a few times faster than `hypot`, which the
+    /// kernels call for every sample of every recovery point) when both terms lie in
+    /// [`SQUARE_SAFE`] (their squares and the sum neither overflow nor leave the normal
+    /// range); `hypot` otherwise.
     #[inline]
     pub fn radius(&self) -> f64 {
-        (0.5 * (self.sxx - self.syy)).hypot(self.sxy)
+        radius_of(0.5 * (self.sxx - self.syy), self.sxy)
     }
 
     /// Normal stress on the plane whose normal makes the angle `theta` \[rad\] with the x axis:

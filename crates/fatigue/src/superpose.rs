@@ -712,6 +712,10 @@ fn superpose_row(coeff: &[f64], shifted: &[f64], n: usize, t0: usize, out: &mut 
 
 /// `sigma[i] = PlaneStress::beam(sigma[i], tau[i]).combined(comb)`.
 fn combine_beam_in_place(comb: Combination, sigma: &mut [f64], tau: &[f64]) {
+    if comb == Combination::AbsMaxPrincipal {
+        crate::multiaxial::beam_abs_max_principal_in_place(sigma, tau);
+        return;
+    }
     for (s, &t) in sigma.iter_mut().zip(tau) {
         *s = PlaneStress::beam(*s, t).combined(comb);
     }
