@@ -84,6 +84,8 @@ pub(crate) struct Tracker {
     dir: f64,
     /// Global index of the next sample.
     next: usize,
+    /// The last sample seen (the sample before the next block) [signal unit].
+    last: f64,
 }
 
 impl Tracker {
@@ -98,6 +100,7 @@ impl Tracker {
             },
             dir: 0.0,
             next: 0,
+            last: 0.0,
         }
     }
 
@@ -110,6 +113,7 @@ impl Tracker {
     /// One sample (`index`, `x`), the general (slow) path; `x` must be finite.
     #[inline]
     pub(crate) fn step<R: ReversalSink + ?Sized>(&mut self, index: usize, x: f64, out: &mut R) {
+        self.last = x;
         if !self.started {
             self.started = true;
             self.first = x;
@@ -170,6 +174,8 @@ impl Tracker {
         const SIGN: u64 = 1 << 63;
         let mut dir_bits = self.dir.to_bits();
         let mut start = base + i;
+        // The sample before the current block (after the prologue, `step` has set `last`).
+        let mut prev_value = self.last;
         for block in rest.chunks(BLOCK) {
             let mut n = 0usize;
             // No gate: first try the scan for a block without plateau (the common case for
@@ -206,6 +212,50 @@ impl Tracker {
                         value: x,
                     };
                 }
+            } else if let Some((m, _)) = scan_without_plateau(
+                block,
+                start,
+                Reversal {
+                    index: start.wrapping_sub(1),
+                    value: prev_value,
+                },
+                // Only decides whether the sample before the block is flagged: it has been
+                // fed already, and feeding it again changes nothing (d = 0 takes it again).
+                0,
+                &mut buf.1,
+            ) {
+                // Gate, block without plateau: the gated detector fed with the block's
+                // ungated turning points and its last sample only. Between two of them the
+                // signal is monotone, and on a monotone run the gated rule ends in the same
+                // state (pending extreme, direction, reversals emitted) whether it sees every
+                // sample or only the run's end: going on, each sample is taken and the last
+                // one stays; turning back, the run's end has retreated at least as far as
+                // any sample before it, so it turns iff one of them did, and after a turn the
+                // rest of the run goes on in the new direction up to the end.
+                let last = Reversal {
+                    index: start + block.len() - 1,
+                    value: block.last().copied().unwrap_or(prev_value),
+                };
+                let points = buf
+                    .1
+                    .get(..m)
+                    .unwrap_or(&[])
+                    .iter()
+                    .chain(std::iter::once(&last));
+                for r in points {
+                    let d = (r.value - cand.value) * f64::from_bits(dir_bits);
+                    let turned = d < -h;
+                    if turned {
+                        if let Some(slot) = buf.0.get_mut(n) {
+                            *slot = cand;
+                        }
+                        n += 1;
+                        dir_bits ^= SIGN;
+                    }
+                    if turned | (d >= 0.0) {
+                        cand = *r;
+                    }
+                }
             } else {
                 for (k, &x) in block.iter().enumerate() {
                     let d = (x - cand.value) * f64::from_bits(dir_bits);
@@ -229,8 +279,10 @@ impl Tracker {
             // n ≤ block length ≤ BLOCK: every reversal of the block is in the buffer.
             out.block(buf.0.get(..n).unwrap_or(&[]));
             start += block.len();
+            prev_value = block.last().copied().unwrap_or(prev_value);
         }
         self.cand = cand;
+        self.last = prev_value;
         // Only the sign of `dir_bits` is meaningful (the h = 0 loop stores an increment).
         self.dir = if dir_bits & SIGN != 0 { -1.0 } else { 1.0 };
         self.next = base + chunk.len();
@@ -376,16 +428,19 @@ fn scan_groups(
 
 /// Scratch buffer for [`Tracker::run`]: the reversals of one block.
 #[derive(Debug, Clone)]
-pub(crate) struct Scratch(Box<[Reversal; BLOCK]>);
+pub(crate) struct Scratch(Box<[Reversal; BLOCK]>, Box<[Reversal; BLOCK]>);
 
 /// A new scratch buffer (allocated once per counter).
 pub(crate) fn scratch() -> Scratch {
-    Scratch(Box::new(
-        [Reversal {
-            index: 0,
-            value: 0.0,
-        }; BLOCK],
-    ))
+    let block = || {
+        Box::new(
+            [Reversal {
+                index: 0,
+                value: 0.0,
+            }; BLOCK],
+        )
+    };
+    Scratch(block(), block())
 }
 
 /// Streaming reversal detection: push chunks, receive reversals through a closure.

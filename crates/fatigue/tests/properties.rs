@@ -318,6 +318,35 @@ proptest! {
     }
 }
 
+proptest! {
+    // The gated detector's fast path (blocks without plateau: the ungated turning points and
+    // the block's last sample fed to the gate): long smooth and rough signals without ties,
+    // gates from none to large, reversals (values and indices) and cycles against the
+    // sample-by-sample reference, whole and chunked.
+    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+
+    #[test]
+    fn gated_long_signals_equal_reference(
+        x in prop_oneof![
+            prop::collection::vec(-1.0..1.0f64, 0..5000).prop_map(cumsum),
+            (prop::collection::vec(-0.05..0.05f64, 0..5000), 0.001..0.2f64).prop_map(|(v, w)| {
+                let n = cumsum(v);
+                n.iter().enumerate().map(|(i, e)| 10.0 * (w * i as f64).sin() + e).collect()
+            }),
+        ],
+        h in prop_oneof![Just(0.0), 0.0..0.5f64, 0.5..20.0f64],
+        sizes in prop::collection::vec(1usize..3000, 1..6),
+    ) {
+        let fast = fatigue::reversals(&x, h).unwrap();
+        let slow = if h > 0.0 { reference::reversals_with_hysteresis(&x, h) } else { reference::reversals(&x) };
+        prop_assert_eq!(&fast, &slow);
+        let opts = RainflowOptions { method: Method::ThreePoint, residue: ResidueRule::HalfCycles, hysteresis: h };
+        let whole = count(&x, opts);
+        prop_assert_eq!(&whole, &count_chunked(&x, opts, &sizes));
+        prop_assert_eq!(&whole.0, &reference::rainflow(&x, opts));
+    }
+}
+
 #[test]
 fn empty_and_constant_signals_are_not_errors() {
     for x in [vec![], vec![2.5], vec![2.5; 10]] {
