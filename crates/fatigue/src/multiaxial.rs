@@ -151,7 +151,8 @@ pub const SQUARE_SAFE: (f64, f64) = (1e-150, 1e150);
 #[inline(always)]
 pub(crate) fn square_safe(x: f64) -> bool {
     let a = x.abs();
-    a == 0.0 || (a > SQUARE_SAFE.0 && a < SQUARE_SAFE.1)
+    // `|` and `&` (not `||`, `&&`): no branch, so loops over it vectorise.
+    (a == 0.0) | ((a > SQUARE_SAFE.0) & (a < SQUARE_SAFE.1))
 }
 
 /// `√(d² + t²)`: directly when both are [`square_safe`], else `d.hypot(t)`.
@@ -168,11 +169,13 @@ pub(crate) fn radius_of(d: f64, t: f64) -> f64 {
 /// for bit `PlaneStress::beam(sigma[i], tau[i]).abs_max_principal()`; when every value is
 /// [`square_safe`] (always, for real stresses) by a loop without branches or calls, which
 /// the compiler vectorises.
+#[inline(always)]
 pub(crate) fn beam_abs_max_principal_in_place(sigma: &mut [f64], tau: &[f64]) {
-    let safe = sigma.iter().zip(tau).fold(true, |ok, (&s, &t)| {
-        ok & square_safe(0.5 * s) & square_safe(t)
-    });
-    if safe {
+    let mut unsafe_terms = 0u64;
+    for (&s, &t) in sigma.iter().zip(tau.iter()) {
+        unsafe_terms |= u64::from(!square_safe(0.5 * s)) | u64::from(!square_safe(t));
+    }
+    if unsafe_terms == 0 {
         for (s, &t) in sigma.iter_mut().zip(tau) {
             // The terms of `abs_max_principal` with syy = 0: c = σ/2, d = σ/2.
             let c = 0.5 * (*s + 0.0);
@@ -649,6 +652,48 @@ impl CriticalPlaneDamage {
 
 #[cfg(test)]
 mod tests {
+
+    /// The fast radius (direct square root inside the safe range, `hypot` outside) is within
+    /// 2 ulp of `hypot` everywhere, and the in-place beam loop equals the scalar
+    /// `PlaneStress::beam(..).abs_max_principal()` bit for bit, also when one value forces
+    /// the fallback (1e200: its square would overflow; 1e-200: underflow).
+    #[test]
+    fn fast_radius_and_beam_loop_agree_with_hypot_and_the_scalar_path() {
+        let values = [
+            0.0, -0.0, 1.0, -3.5e7, 2.25e8, 1e-3, 7.0e149, 1e-149, 1e200, -1e-200, 123.456,
+        ];
+        for &a in &values {
+            for &b in &values {
+                let fast = radius_of(a, b);
+                let slow = a.hypot(b);
+                assert!(
+                    (fast - slow).abs() <= 2.0 * f64::EPSILON * slow,
+                    "{a} {b}: {fast} vs {slow}"
+                );
+            }
+        }
+        let base: Vec<f64> = (0..37).map(|i| (i as f64 - 18.0) * 1.7e6).collect();
+        let tau: Vec<f64> = (0..37).map(|i| ((i * 7) % 11) as f64 * -0.9e6).collect();
+        for poison in [None, Some(1e200), Some(1e-200)] {
+            let mut sigma = base.clone();
+            if let Some(p) = poison {
+                sigma[20] = p;
+            }
+            let expect: Vec<f64> = sigma
+                .iter()
+                .zip(&tau)
+                .map(|(&s, &t)| PlaneStress::beam(s, t).abs_max_principal())
+                .collect();
+            beam_abs_max_principal_in_place(&mut sigma, &tau);
+            for (k, (x, y)) in sigma.iter().zip(&expect).enumerate() {
+                assert_eq!(
+                    x.to_bits(),
+                    y.to_bits(),
+                    "{poison:?} sample {k}: {x} vs {y}"
+                );
+            }
+        }
+    }
     use super::*;
 
     // Closed forms are evaluated with a handful of flops each: 1e-14 of the stress scale

@@ -515,12 +515,13 @@ impl Block {
                     let d = &shear[k * ch..(k + 1) * ch];
                     superpose_row(d, shifted, n, t0, &mut self.tau[row.clone()]);
                     combine_beam_in_place(
+                        isa,
                         comb,
                         &mut self.sigma[row.clone()],
                         &self.tau[row.clone()],
                     );
                     let s = &self.sigma[row];
-                    (st.min, st.max) = min_max(s, st.min, st.max);
+                    (st.min, st.max) = min_max_lanes(s, st.min, st.max);
                     st.rainflow.push(s, work, sink)
                 } else if stat.finite {
                     st.min = st.min.min(stat.min);
@@ -711,14 +712,62 @@ fn superpose_row(coeff: &[f64], shifted: &[f64], n: usize, t0: usize, out: &mut 
 }
 
 /// `sigma[i] = PlaneStress::beam(sigma[i], tau[i]).combined(comb)`.
-fn combine_beam_in_place(comb: Combination, sigma: &mut [f64], tau: &[f64]) {
+fn combine_beam_in_place(isa: Isa, comb: Combination, sigma: &mut [f64], tau: &[f64]) {
     if comb == Combination::AbsMaxPrincipal {
-        crate::multiaxial::beam_abs_max_principal_in_place(sigma, tau);
+        match isa {
+            Isa::Base => crate::multiaxial::beam_abs_max_principal_in_place(sigma, tau),
+            // SAFETY: `Isa::detect` chose the variant because the CPU has the feature.
+            #[cfg(target_arch = "x86_64")]
+            Isa::Avx2 => unsafe { beam_principal_avx2(sigma, tau) },
+            // SAFETY: as above.
+            #[cfg(target_arch = "x86_64")]
+            Isa::Avx512 => unsafe { beam_principal_avx512(sigma, tau) },
+        }
         return;
     }
     for (s, &t) in sigma.iter_mut().zip(tau) {
         *s = PlaneStress::beam(*s, t).combined(comb);
     }
+}
+
+/// The beam abs-max principal stress with AVX2 (the same operations, 4 samples per
+/// instruction: the same bits).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn beam_principal_avx2(sigma: &mut [f64], tau: &[f64]) {
+    crate::multiaxial::beam_abs_max_principal_in_place(sigma, tau)
+}
+
+/// As [`beam_principal_avx2`] with AVX-512 (8 samples per instruction).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn beam_principal_avx512(sigma: &mut [f64], tau: &[f64]) {
+    crate::multiaxial::beam_abs_max_principal_in_place(sigma, tau)
+}
+
+/// Running minimum and maximum as [`min_max`], in eight interleaved lanes merged in lane
+/// order (no loop-carried chain; vectorised). Minimum and maximum are exact, so the result is
+/// the sequential fold's except for the sign of a zero extreme when both +0 and −0 occur;
+/// the lanes are fixed, so it is the same on every machine.
+#[inline]
+fn min_max_lanes(s: &[f64], lo: f64, hi: f64) -> (f64, f64) {
+    const L: usize = 8;
+    let mut los = [lo; L];
+    let mut his = [hi; L];
+    let chunks = s.chunks_exact(L);
+    let rest = chunks.remainder();
+    for c in chunks {
+        for i in 0..L {
+            los[i] = los[i].min(c[i]);
+            his[i] = his[i].max(c[i]);
+        }
+    }
+    let (mut lo, mut hi) = (los[0], his[0]);
+    for i in 1..L {
+        lo = lo.min(los[i]);
+        hi = hi.max(his[i]);
+    }
+    min_max(rest, lo, hi)
 }
 
 /// Running minimum and maximum (the reference's `f64::min` / `f64::max` fold).
