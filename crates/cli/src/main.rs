@@ -550,6 +550,9 @@ fn run(cli: Cli) -> Result<(), Error> {
             let r = p.fatigue_from_loads(&loads, table)?;
             bars.end();
             out.write("damage.csv", r.to_csv().as_bytes())?;
+            if scn.output.time_histories == FileFormat::Parquet {
+                out.write("damage.parquet", &r.to_parquet(scn)?)?;
+            }
             out.write("regions.csv", r.regions_csv().as_bytes())?;
             let title = format!("{}; {:.2} km", caption("fatigue", scn), r.distance_m / 1e3);
             life_figure(&p, locations.is_none(), &r, &out.path("life.png"), &title)?;
@@ -693,6 +696,9 @@ fn run(cli: Cli) -> Result<(), Error> {
                 &caption("psd (paper Fig. 8)", scn),
             )?;
             out.write("damage.csv", r.damage.to_csv().as_bytes())?;
+            if scn.output.time_histories == FileFormat::Parquet {
+                out.write("damage.parquet", &r.damage.to_parquet(scn)?)?;
+            }
             out.write("regions.csv", r.damage.regions_csv().as_bytes())?;
             let title = format!(
                 "{}; {:.2} km",

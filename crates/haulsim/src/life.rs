@@ -557,6 +557,83 @@ impl DamageResult {
         s
     }
 
+    /// `damage.parquet`: the columns of `damage.csv` ([`DamageResult::to_csv`], same names
+    /// and order, same values; location, region and detail as UTF-8 text, the numbers
+    /// DOUBLE with `inf` kept for a location without damage), provenance of `scn` and the
+    /// columns' units in the footer.
+    pub fn to_parquet(&self, scn: &Scenario) -> Result<Vec<u8>> {
+        use haulsim_io::{ColumnValues as V, TypedColumn as C};
+        let l = &self.lives;
+        let text =
+            |f: fn(&LocationLife) -> &str| V::Utf8(l.iter().map(|x| f(x).to_string()).collect());
+        let num = |f: fn(&LocationLife) -> f64| V::Double(l.iter().map(f).collect());
+        let columns = vec![
+            C::new("location", text(|x| &x.location)),
+            C::new("region", text(|x| &x.region)),
+            C::new("x_m", num(|x| x.x_m)),
+            C::new("y_m", num(|x| x.y_m)),
+            C::new("z_m", num(|x| x.z_m)),
+            C::new("damage", num(|x| x.damage)),
+            C::new("damage_per_km", num(|x| x.damage_per_km)),
+            C::new("life_km", num(|x| x.life_km)),
+            C::new("residue_share", num(|x| x.residue_share)),
+            C::new("cycles", num(|x| x.cycles)),
+            C::new("static_stress_Pa", num(|x| x.static_stress_pa)),
+            C::new("min_stress_Pa", num(|x| x.min_stress_pa)),
+            C::new("max_stress_Pa", num(|x| x.max_stress_pa)),
+            C::new("detail", text(|x| &x.detail)),
+        ];
+        let units = [
+            ("location", "", "location name"),
+            ("region", "", "frame region"),
+            ("x_m", "m", "x rearwards from the CG"),
+            ("y_m", "m", "y left"),
+            ("z_m", "m", "z up"),
+            ("damage", "-", "Miner damage over the simulated distance"),
+            ("damage_per_km", "1/km", "damage per km"),
+            ("life_km", "km", "life (inf: no damage)"),
+            (
+                "residue_share",
+                "-",
+                "share of the damage from the rainflow residue",
+            ),
+            ("cycles", "-", "rainflow cycles counted"),
+            ("static_stress_Pa", "Pa", "static stress"),
+            ("min_stress_Pa", "Pa", "lowest total stress"),
+            ("max_stress_Pa", "Pa", "highest total stress"),
+            (
+                "detail",
+                "",
+                "S-N detail class (empty: the [fatigue.sn] curve)",
+            ),
+        ];
+        let described: serde_json::Map<String, serde_json::Value> = units
+            .iter()
+            .map(|(n, u, d)| {
+                (
+                    n.to_string(),
+                    serde_json::json!({"unit": u, "description": d}),
+                )
+            })
+            .collect();
+        let mut meta = crate::table_sink::file_metadata(scn, "damage");
+        meta.set(
+            crate::table_sink::COLUMNS_KEY,
+            serde_json::Value::Object(described).to_string(),
+        );
+        meta.set("haulsim.distance_m", self.distance_m.to_string());
+        let mut bytes = Vec::new();
+        haulsim_io::write_columns(
+            &mut bytes,
+            std::path::Path::new("damage.parquet"),
+            &columns,
+            &meta,
+            &haulsim_io::ParquetOptions::default(),
+        )
+        .map_err(crate::table_sink::io_error)?;
+        Ok(bytes)
+    }
+
     /// The regions ranked from the shortest life: per region its weakest location.
     pub fn regions(&self) -> Vec<RegionLife> {
         let mut out: Vec<RegionLife> = Vec::new();
