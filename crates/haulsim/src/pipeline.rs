@@ -211,19 +211,7 @@ impl Pipeline {
             return self.road_wheels(self.road()?, bosses);
         }
         let s = &self.scenario;
-        let source = match &self.source {
-            RoadSource::Random(p) => RoadSource::Random(road::RoadParams {
-                bosses: *bosses,
-                ..*p
-            }),
-            RoadSource::Profile(r) => RoadSource::Profile(ProfileRoad {
-                params: road::RoadParams {
-                    bosses: *bosses,
-                    ..r.params
-                },
-                ..r.clone()
-            }),
-        };
+        let source = self.source.with_bosses(bosses);
         let w =
             WheelInputStream::from_source(&source, s.run.speed, s.run.sample_rate, axle_layout(s))
                 .map_err(|e| s.road_error(e))?;

@@ -262,7 +262,7 @@ pub(crate) type GridRows<'a> =
 
 /// The rows of a road held in memory.
 pub(crate) fn held_rows(road: &SourceRoad) -> GridRows<'_> {
-    Box::new(road.base_rows().zip(road.grid_rows()).map(Ok))
+    Box::new(road.row_pairs().map(Ok))
 }
 
 /// The rows of a streamed road.

@@ -84,6 +84,23 @@ impl RoadSource {
         }
     }
 
+    /// The same source with other bosses (`bosses` replaces the parameters' bosses).
+    pub fn with_bosses(&self, bosses: &BossParams) -> RoadSource {
+        match self {
+            RoadSource::Random(p) => RoadSource::Random(RoadParams {
+                bosses: *bosses,
+                ..*p
+            }),
+            RoadSource::Profile(r) => RoadSource::Profile(ProfileRoad {
+                params: RoadParams {
+                    bosses: *bosses,
+                    ..r.params
+                },
+                ..r.clone()
+            }),
+        }
+    }
+
     /// Tire contact length Lc [m].
     pub fn contact_length(&self) -> f64 {
         match self {
@@ -151,6 +168,38 @@ impl RoadSource {
     }
 }
 
+/// The grid row at `x` without bosses from the profile's value and slope pair `profile` and
+/// the random node `node` (either may be absent): profile + random, track by track.
+fn base_row(x: f64, profile: Option<[(f64, f64); 2]>, node: Option<crate::tiles::Node>) -> GridRow {
+    let [(l, dl), (r, dr)] = match (profile, node) {
+        (Some(p), Some(n)) => [
+            (p[0].0 + n[0], p[0].1 + n[2]),
+            (p[1].0 + n[1], p[1].1 + n[3]),
+        ],
+        (Some(p), None) => p,
+        (None, Some(n)) => [(n[0], n[2]), (n[1], n[3])],
+        (None, None) => [(0.0, 0.0); 2],
+    };
+    GridRow {
+        x,
+        left: l,
+        right: r,
+        left_slope: dl,
+        right_slope: dr,
+    }
+}
+
+/// `row` with the bosses of `layout` added at its position.
+fn with_bosses(mut row: GridRow, layout: &BossLayout) -> GridRow {
+    let (bl, dbl) = layout.eval(Track::Left, row.x);
+    let (br, dbr) = layout.eval(Track::Right, row.x);
+    row.left += bl;
+    row.right += br;
+    row.left_slope += dbl;
+    row.right_slope += dbr;
+    row
+}
+
 /// A road source held in memory and evaluable at any x: the slow, random-access counterpart
 /// of [`crate::WheelInputStream`] (same arithmetic, same bits), for tests and for writing the
 /// road out.
@@ -207,19 +256,7 @@ impl SourceRoad {
 
     /// The source with other bosses (what [`crate::WheelInputStream::over_road`] drives).
     pub fn source_with_bosses(&self, bosses: &BossParams) -> RoadSource {
-        match &self.source {
-            RoadSource::Random(p) => RoadSource::Random(RoadParams {
-                bosses: *bosses,
-                ..*p
-            }),
-            RoadSource::Profile(r) => RoadSource::Profile(ProfileRoad {
-                params: RoadParams {
-                    bosses: *bosses,
-                    ..r.params
-                },
-                ..r.clone()
-            }),
-        }
+        self.source.with_bosses(bosses)
     }
 
     /// Tire contact length Lc [m].
@@ -256,38 +293,21 @@ impl SourceRoad {
                 .random
                 .as_ref()
                 .and_then(|r| r.random_nodes().get(j).copied());
-            let p = self.profile.as_ref().map(|p| p.eval_pair(x));
-            let [(l, dl), (r, dr)] = match (p, node) {
-                (Some(p), Some(n)) => [
-                    (p[0].0 + n[0], p[0].1 + n[2]),
-                    (p[1].0 + n[1], p[1].1 + n[3]),
-                ],
-                (Some(p), None) => p,
-                (None, Some(n)) => [(n[0], n[2]), (n[1], n[3])],
-                (None, None) => [(0.0, 0.0); 2],
-            };
-            GridRow {
-                x,
-                left: l,
-                right: r,
-                left_slope: dl,
-                right_slope: dr,
-            }
+            base_row(x, self.profile.as_ref().map(|p| p.eval_pair(x)), node)
         })
+    }
+
+    /// Each grid row as `(without bosses, total)`: [`SourceRoad::base_rows`] and
+    /// [`SourceRoad::grid_rows`] in one pass.
+    pub fn row_pairs(&self) -> impl Iterator<Item = (GridRow, GridRow)> + '_ {
+        self.base_rows()
+            .map(move |b| (b, with_bosses(b, &self.bosses)))
     }
 
     /// The total profile (base + the road's bosses) on the grid rows: for a random source
     /// equal to [`Road::grid_rows`] bit for bit.
     pub fn grid_rows(&self) -> impl Iterator<Item = GridRow> + '_ {
-        self.base_rows().map(move |mut r| {
-            let (bl, dbl) = self.bosses.eval(Track::Left, r.x);
-            let (br, dbr) = self.bosses.eval(Track::Right, r.x);
-            r.left += bl;
-            r.right += br;
-            r.left_slope += dbl;
-            r.right_slope += dbr;
-            r
-        })
+        self.row_pairs().map(|(_, total)| total)
     }
 
     /// The profile without bosses at road coordinate x [m]: `[(q_L, dq_L/dx), (q_R, ...)]`.
@@ -460,30 +480,8 @@ impl SourceGridStream {
             None => None,
         };
         self.next += 1;
-        let p = self.profile.as_ref().map(|p| p.eval_pair(x));
-        let [(l, dl), (r, dr)] = match (p, node) {
-            (Some(p), Some(n)) => [
-                (p[0].0 + n[0], p[0].1 + n[2]),
-                (p[1].0 + n[1], p[1].1 + n[3]),
-            ],
-            (Some(p), None) => p,
-            (None, Some(n)) => [(n[0], n[2]), (n[1], n[3])],
-            (None, None) => [(0.0, 0.0); 2],
-        };
-        let base = GridRow {
-            x,
-            left: l,
-            right: r,
-            left_slope: dl,
-            right_slope: dr,
-        };
-        let mut total = base;
-        let (bl, dbl) = self.bosses.eval(Track::Left, x);
-        let (br, dbr) = self.bosses.eval(Track::Right, x);
-        total.left += bl;
-        total.right += br;
-        total.left_slope += dbl;
-        total.right_slope += dbr;
+        let base = base_row(x, self.profile.as_ref().map(|p| p.eval_pair(x)), node);
+        let total = with_bosses(base, &self.bosses);
         Ok(Some((base, total)))
     }
 }
