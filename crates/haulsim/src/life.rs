@@ -567,55 +567,68 @@ impl DamageResult {
         let text =
             |f: fn(&LocationLife) -> &str| V::Utf8(l.iter().map(|x| f(x).to_string()).collect());
         let num = |f: fn(&LocationLife) -> f64| V::Double(l.iter().map(f).collect());
-        let columns = vec![
-            C::new("location", text(|x| &x.location)),
-            C::new("region", text(|x| &x.region)),
-            C::new("x_m", num(|x| x.x_m)),
-            C::new("y_m", num(|x| x.y_m)),
-            C::new("z_m", num(|x| x.z_m)),
-            C::new("damage", num(|x| x.damage)),
-            C::new("damage_per_km", num(|x| x.damage_per_km)),
-            C::new("life_km", num(|x| x.life_km)),
-            C::new("residue_share", num(|x| x.residue_share)),
-            C::new("cycles", num(|x| x.cycles)),
-            C::new("static_stress_Pa", num(|x| x.static_stress_pa)),
-            C::new("min_stress_Pa", num(|x| x.min_stress_pa)),
-            C::new("max_stress_Pa", num(|x| x.max_stress_pa)),
-            C::new("detail", text(|x| &x.detail)),
-        ];
-        let units = [
-            ("location", "", "location name"),
-            ("region", "", "frame region"),
-            ("x_m", "m", "x rearwards from the CG"),
-            ("y_m", "m", "y left"),
-            ("z_m", "m", "z up"),
-            ("damage", "-", "Miner damage over the simulated distance"),
-            ("damage_per_km", "1/km", "damage per km"),
-            ("life_km", "km", "life (inf: no damage)"),
+        // name, unit, description, values: one entry per column of `damage.csv`.
+        let table = [
+            ("location", "", "location name", text(|x| &x.location)),
+            ("region", "", "frame region", text(|x| &x.region)),
+            ("x_m", "m", "x rearwards from the CG", num(|x| x.x_m)),
+            ("y_m", "m", "y left", num(|x| x.y_m)),
+            ("z_m", "m", "z up", num(|x| x.z_m)),
+            (
+                "damage",
+                "-",
+                "Miner damage over the simulated distance",
+                num(|x| x.damage),
+            ),
+            (
+                "damage_per_km",
+                "1/km",
+                "damage per km",
+                num(|x| x.damage_per_km),
+            ),
+            ("life_km", "km", "life (inf: no damage)", num(|x| x.life_km)),
             (
                 "residue_share",
                 "-",
                 "share of the damage from the rainflow residue",
+                num(|x| x.residue_share),
             ),
-            ("cycles", "-", "rainflow cycles counted"),
-            ("static_stress_Pa", "Pa", "static stress"),
-            ("min_stress_Pa", "Pa", "lowest total stress"),
-            ("max_stress_Pa", "Pa", "highest total stress"),
+            ("cycles", "-", "rainflow cycles counted", num(|x| x.cycles)),
+            (
+                "static_stress_Pa",
+                "Pa",
+                "static stress",
+                num(|x| x.static_stress_pa),
+            ),
+            (
+                "min_stress_Pa",
+                "Pa",
+                "lowest total stress",
+                num(|x| x.min_stress_pa),
+            ),
+            (
+                "max_stress_Pa",
+                "Pa",
+                "highest total stress",
+                num(|x| x.max_stress_pa),
+            ),
             (
                 "detail",
                 "",
                 "S-N detail class (empty: the [fatigue.sn] curve)",
+                text(|x| &x.detail),
             ),
         ];
-        let described: serde_json::Map<String, serde_json::Value> = units
+        let described: serde_json::Map<String, serde_json::Value> = table
             .iter()
-            .map(|(n, u, d)| {
+            .map(|(n, u, d, _)| {
                 (
                     n.to_string(),
                     serde_json::json!({"unit": u, "description": d}),
                 )
             })
             .collect();
+        let columns: Vec<C> = table.into_iter().map(|(n, _, _, v)| C::new(n, v)).collect();
         let mut meta = crate::table_sink::file_metadata(scn, "damage");
         meta.set(
             crate::table_sink::COLUMNS_KEY,
