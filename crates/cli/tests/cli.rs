@@ -3,6 +3,8 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+mod common;
+
 fn haulsim(args: &[&str], cwd: &Path) -> Output {
     Command::new(env!("CARGO_BIN_EXE_haulsim"))
         .args(args)
@@ -1243,46 +1245,12 @@ fn frame_command_reports_and_refuses_bad_frames() {
 /// `damage.parquet` in `dir` holds the columns of `damage.csv` in its order with the same
 /// values (text as text, numbers bit for bit) and the damage kind in its footer.
 fn damage_parquet_matches_csv(dir: &Path) {
-    use parquet::file::reader::{FileReader, SerializedFileReader};
-    use parquet::record::Field;
-    let mut csv = csv::Reader::from_path(dir.join("damage.csv")).unwrap();
-    let header: Vec<String> = csv.headers().unwrap().iter().map(String::from).collect();
-    let records: Vec<csv::StringRecord> = csv.records().map(|r| r.unwrap()).collect();
-    let pq = SerializedFileReader::new(std::fs::File::open(dir.join("damage.parquet")).unwrap())
-        .unwrap();
-    let fmd = pq.metadata().file_metadata();
-    let names: Vec<&str> = fmd
-        .schema_descr()
-        .columns()
-        .iter()
-        .map(|c| c.name())
-        .collect();
-    assert_eq!(names, header);
-    let kind = fmd
-        .key_value_metadata()
-        .unwrap()
-        .iter()
-        .find(|e| e.key == "haulsim.kind")
-        .and_then(|e| e.value.clone());
-    assert_eq!(kind.as_deref(), Some("damage"));
-    let rows: Vec<parquet::record::Row> =
-        pq.get_row_iter(None).unwrap().map(|r| r.unwrap()).collect();
-    assert_eq!(rows.len(), records.len());
-    assert!(!rows.is_empty());
-    for (i, (row, rec)) in rows.iter().zip(&records).enumerate() {
-        for (j, (name, field)) in row.get_column_iter().enumerate() {
-            let text = &rec[j];
-            let same = match field {
-                Field::Str(v) => text == v.as_str(),
-                Field::Double(v) => {
-                    let t: f64 = text.parse().unwrap();
-                    t.to_bits() == v.to_bits() || (t.is_nan() && v.is_nan())
-                }
-                other => panic!("{name}: unexpected type {other:?}"),
-            };
-            assert!(same, "row {i}, {name}: parquet {field:?}, csv {text:?}");
-        }
-    }
+    let facts =
+        common::assert_parquet_matches_csv(&dir.join("damage.parquet"), &dir.join("damage.csv"));
+    assert_eq!(
+        facts.metadata.get("haulsim.kind").map(String::as_str),
+        Some("damage")
+    );
 }
 
 /// `--time-histories` / `--road-files` write Parquet and RPC-III; `fatigue --loads` and

@@ -6,6 +6,8 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+mod common;
+
 fn haulsim_env(args: &[&str], cwd: &Path, env: &[(&str, &str)]) -> Output {
     let mut c = Command::new(env!("CARGO_BIN_EXE_haulsim"));
     c.args(args).current_dir(cwd);
@@ -80,63 +82,13 @@ fn same_files(a: &Path, b: &Path) {
 /// `study.parquet` in `dir` holds the columns of `study.csv` in its order, typed, with the
 /// same values, and the scenario's provenance in its footer.
 fn parquet_matches_csv(dir: &Path) {
-    use parquet::file::reader::{FileReader, SerializedFileReader};
-    use parquet::record::Field;
-    let mut csv = csv::Reader::from_path(dir.join("study.csv")).unwrap();
-    let header: Vec<String> = csv.headers().unwrap().iter().map(String::from).collect();
-    let records: Vec<csv::StringRecord> = csv.records().map(|r| r.unwrap()).collect();
-    let pq =
-        SerializedFileReader::new(std::fs::File::open(dir.join("study.parquet")).unwrap()).unwrap();
-    let fmd = pq.metadata().file_metadata();
-    let names: Vec<&str> = fmd
-        .schema_descr()
-        .columns()
-        .iter()
-        .map(|c| c.name())
-        .collect();
-    assert_eq!(names, header, "the columns of study.csv, in order");
-    let kv = |k: &str| {
-        fmd.key_value_metadata()
-            .unwrap()
-            .iter()
-            .find(|e| e.key == k)
-            .and_then(|e| e.value.clone())
-    };
+    let facts =
+        common::assert_parquet_matches_csv(&dir.join("study.parquet"), &dir.join("study.csv"));
+    let kv = |k: &str| facts.metadata.get(k).cloned();
     assert_eq!(kv("haulsim.kind").as_deref(), Some("study"));
     let toml = std::fs::read_to_string(dir.join("scenario.toml")).unwrap();
     assert_eq!(kv("haulsim.scenario_toml").as_deref(), Some(toml.as_str()));
     assert!(kv("haulsim.scenario_sha256").is_some());
-    let rows: Vec<parquet::record::Row> =
-        pq.get_row_iter(None).unwrap().map(|r| r.unwrap()).collect();
-    assert_eq!(rows.len(), records.len());
-    for (i, (row, rec)) in rows.iter().zip(&records).enumerate() {
-        for (j, (name, field)) in row.get_column_iter().enumerate() {
-            let text = &rec[j];
-            let same = match field {
-                Field::Long(v) => text == v.to_string(),
-                Field::ULong(v) => text == v.to_string(),
-                Field::Bool(v) => text == v.to_string(),
-                Field::Str(v) => text == v.as_str(),
-                Field::Double(v) => {
-                    let t: f64 = text.parse().unwrap();
-                    t.to_bits() == v.to_bits() || (t.is_nan() && v.is_nan())
-                }
-                other => panic!("{name}: unexpected type {other:?}"),
-            };
-            assert!(same, "row {i}, {name}: parquet {field:?}, csv {text:?}");
-        }
-    }
-    let types: Vec<(&str, String)> = names
-        .iter()
-        .copied()
-        .zip(rows[0].get_column_iter().map(|(_, f)| {
-            format!("{f:?}")
-                .split('(')
-                .next()
-                .unwrap_or_default()
-                .to_string()
-        }))
-        .collect();
     for (n, t) in [
         ("case", "Long"),
         ("reference", "Bool"),
@@ -148,7 +100,11 @@ fn parquet_matches_csv(dir: &Path) {
         ("lift_off_events", "Long"),
         ("peak_FSA_N", "Double"),
     ] {
-        assert!(types.contains(&(n, t.to_string())), "{n}: {t} in {types:?}");
+        assert!(
+            facts.types.contains(&(n.to_string(), t.to_string())),
+            "{n}: {t} in {:?}",
+            facts.types
+        );
     }
 }
 
