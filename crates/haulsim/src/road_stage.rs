@@ -6,7 +6,7 @@ use serde::Serialize;
 
 use crate::error::{Error, Result};
 use crate::scenario::{RoadProfileSpec, Scenario};
-use crate::sink::{Column, ColumnBuffer, RecordSink, Schema};
+use crate::sink::{ChannelStats, Column, ColumnBuffer, RecordSink, Schema};
 use crate::wheels::CHUNK;
 use road::{AxleLayout, GridRow, MeasuredProfile, RoadError, SourceRoad};
 
@@ -229,32 +229,6 @@ pub fn read_profile(spec: &RoadProfileSpec, track_m: f64) -> Result<MeasuredProf
     })
 }
 
-/// Running mean and variance (Welford's update: one pass, no cancellation).
-#[derive(Debug, Clone, Copy, Default)]
-struct RunningRms {
-    n: f64,
-    mean: f64,
-    m2: f64,
-}
-
-impl RunningRms {
-    fn push(&mut self, v: f64) {
-        self.n += 1.0;
-        let d = v - self.mean;
-        self.mean += d / self.n;
-        self.m2 += d * (v - self.mean);
-    }
-
-    /// RMS about the mean (population: divided by the count) [unit of the values].
-    fn rms(&self) -> f64 {
-        if self.n > 0.0 {
-            (self.m2 / self.n).max(0.0).sqrt()
-        } else {
-            0.0
-        }
-    }
-}
-
 /// The grid rows of a road as `(without bosses, total)`, from a road held in memory or
 /// streamed ([`road::SourceGridStream`]): the same rows bit for bit either way.
 pub(crate) type GridRows<'a> =
@@ -355,7 +329,7 @@ pub(crate) fn road_report(
     if let Some(g) = grid.as_deref_mut() {
         g.begin(&road_schema(shape.spacing))?;
     }
-    let (mut rms_l, mut rms_r) = (RunningRms::default(), RunningRms::default());
+    let (mut stats_l, mut stats_r) = (ChannelStats::default(), ChannelStats::default());
     let (mut bl, mut br) = (Vec::with_capacity(CHUNK), Vec::with_capacity(CHUNK));
     let mut buf = ColumnBuffer::new(5, CHUNK);
     let mut start = 0u64;
@@ -369,8 +343,6 @@ pub(crate) fn road_report(
             let (base, r) = row.map_err(|e| scn.road_error(e))?;
             bl.push(base.left);
             br.push(base.right);
-            rms_l.push(base.left);
-            rms_r.push(base.right);
             if r.x <= span {
                 preview.x.push(r.x);
                 preview.left.push(r.left);
@@ -381,6 +353,8 @@ pub(crate) fn road_report(
             }
         }
         welch.push(&bl, &br).map_err(e)?;
+        stats_l.push_slice(&bl);
+        stats_r.push_slice(&br);
         if let Some(g) = grid.as_deref_mut() {
             g.chunk(&buf.chunk())?;
         }
@@ -389,6 +363,8 @@ pub(crate) fn road_report(
     if let Some(g) = grid {
         g.finish()?;
     }
+    stats_l.finish();
+    stats_r.finish();
     let cross = welch.finish().map_err(e)?;
     let pl = cross.psd_x();
     let pr = cross.psd_y();
@@ -430,8 +406,8 @@ pub(crate) fn road_report(
         stats: RoadStats {
             length_m: shape.length,
             points: shape.rows,
-            rms_left_m: rms_l.rms(),
-            rms_right_m: rms_r.rms(),
+            rms_left_m: stats_l.std,
+            rms_right_m: stats_r.std,
             rms_band_m: scn.road.psd.band_variance().sqrt(),
             coherence,
             boss_count: shape.bosses.count(),
