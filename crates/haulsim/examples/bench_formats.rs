@@ -55,7 +55,8 @@ impl RecordSink for Collect {
 /// The CSV of haulsim's first writer: every value as `{v:.8e}` (9 significant digits),
 /// contact flags as integers.
 fn write_csv9(c: &Collect, path: &std::path::Path) -> Res<()> {
-    use std::io::Write;
+    use std::fmt::Write as _;
+    use std::io::Write as _;
     let schema = c.schema.as_ref().expect("collected");
     let mut f = std::io::BufWriter::new(std::fs::File::create(path)?);
     writeln!(f, "{}", schema.names().join(","))?;
@@ -64,6 +65,7 @@ fn write_csv9(c: &Collect, path: &std::path::Path) -> Res<()> {
         .iter()
         .map(|col| col.name.starts_with("contact"))
         .collect();
+    // As the first writer did: each value `write!` into one line `String`, reused.
     let mut line = String::new();
     for i in 0..c.cols[0].len() {
         line.clear();
@@ -72,12 +74,13 @@ fn write_csv9(c: &Collect, path: &std::path::Path) -> Res<()> {
                 line.push(',');
             }
             if flags[k] {
-                line.push_str(&format!("{}", col[i] as i64));
+                write!(line, "{}", col[i] as i64)?;
             } else {
-                line.push_str(&format!("{:.8e}", col[i]));
+                write!(line, "{:.8e}", col[i])?;
             }
         }
-        writeln!(f, "{line}")?;
+        line.push('\n');
+        f.write_all(line.as_bytes())?;
     }
     f.flush()?;
     Ok(())
