@@ -65,8 +65,6 @@ const LOCATION_BLOCK: usize = 4;
 /// Samples per block of the stress computation (4 rows × 1024 samples × 8 bytes = 32 kB of
 /// stresses, in L1/L2, handed to the rainflow counters block by block).
 const SAMPLE_BLOCK: usize = 1024;
-/// Samples summed in registers at a time.
-const LANES: usize = 8;
 /// Below this many location-samples per chunk the blocks run on the calling thread even
 /// when parallel (rayon's overhead would dominate).
 const PARALLEL_MIN: usize = 1 << 16;
@@ -258,6 +256,12 @@ struct Block {
     /// The normal-stress coefficients of the block, channel by channel: `ct[j][r]` of the
     /// block's row r (rows beyond the last location are zero).
     ct: Vec<[f64; LOCATION_BLOCK]>,
+    /// The shear-stress coefficients, laid out as `ct` (empty without shear).
+    dt: Vec<[f64; LOCATION_BLOCK]>,
+    /// Whether some row of the block combines σ with τ (needs the shear rows).
+    combines: bool,
+    /// Bit r set: row r is counted as its normal stress (needs the row statistics of σ).
+    plain: u8,
     /// Stresses, `LOCATION_BLOCK × SAMPLE_BLOCK`, row by row.
     sigma: Vec<f64>,
     /// Shear stresses, same shape (empty without shear).
@@ -326,11 +330,26 @@ impl MultiDamage {
             let rows = LOCATION_BLOCK.min(m - first);
             let mut stations = Vec::with_capacity(rows);
             let mut ct = vec![[0.0; LOCATION_BLOCK]; ch];
+            let mut dt = match sup.shear {
+                Some(_) => vec![[0.0; LOCATION_BLOCK]; ch],
+                None => Vec::new(),
+            };
+            let mut combines = false;
+            let mut plain = 0u8;
             for k in first..first + rows {
+                if sup.combination_of(k) == Combination::Normal {
+                    plain |= 1 << (k - first);
+                }
                 let acc = damage.get(k).or(damage.first()).cloned();
                 let Some(acc) = acc else { continue };
                 for (j, c) in ct.iter_mut().enumerate() {
                     c[k - first] = sup.normal[k * ch + j];
+                }
+                if let Some(shear) = &sup.shear {
+                    for (j, d) in dt.iter_mut().enumerate() {
+                        d[k - first] = shear[k * ch + j];
+                    }
+                    combines |= sup.combination_of(k) != Combination::Normal;
                 }
                 stations.push(Station {
                     rainflow: CounterState::new(options).map_err(|source| {
@@ -348,6 +367,9 @@ impl MultiDamage {
                 first,
                 stations,
                 ct,
+                dt,
+                combines,
+                plain,
                 sigma: vec![0.0; LOCATION_BLOCK * SAMPLE_BLOCK],
                 tau: if sup.shear.is_some() {
                     vec![0.0; LOCATION_BLOCK * SAMPLE_BLOCK]
@@ -486,6 +508,15 @@ struct RowStats {
     finite: bool,
 }
 
+impl RowStats {
+    /// The statistics of a row that were not asked for (never read).
+    const UNUSED: Self = Self {
+        min: f64::NAN,
+        max: f64::NAN,
+        finite: false,
+    };
+}
+
 impl Block {
     /// The chunk for this block's locations: stresses sample block by sample block, each
     /// handed to the locations' counters.
@@ -497,32 +528,41 @@ impl Block {
         isa: Isa,
         work: &mut Workspace,
     ) -> Result<(), SuperposeError> {
-        let ch = sup.channels;
         let rows = self.stations.len();
-        let beam = sup.shear.as_deref();
         let mut t0 = 0;
         while t0 < n {
             let m = SAMPLE_BLOCK.min(n - t0);
-            let stats = stress_rows(isa, &self.ct, shifted, n, t0, m, &mut self.sigma);
+            let stats = stress_rows(
+                isa,
+                &self.ct,
+                shifted,
+                n,
+                t0,
+                m,
+                &mut self.sigma,
+                self.plain,
+            );
+            if self.combines {
+                // The shear rows of the block, by the same kernel (the same arithmetic as
+                // the normal rows: from 0.0, in channel order, separate roundings).
+                stress_rows(isa, &self.dt, shifted, n, t0, m, &mut self.tau, 0);
+            }
             for (r, stat) in stats.iter().enumerate().take(rows) {
                 let k = self.first + r;
                 let row = r * SAMPLE_BLOCK..r * SAMPLE_BLOCK + m;
                 let comb = sup.combination_of(k);
                 let st = &mut self.stations[r];
                 let sink = &mut st.damage;
-                let counted = if let (Some(shear), false) = (beam, comb == Combination::Normal) {
-                    // Beam recovery point: the shear row and the combination (scalar).
-                    let d = &shear[k * ch..(k + 1) * ch];
-                    superpose_row(d, shifted, n, t0, &mut self.tau[row.clone()]);
-                    combine_beam_in_place(
+                let counted = if comb != Combination::Normal {
+                    // Beam recovery point: the combination of (σ, τ) to the counted scalar.
+                    (st.min, st.max) = combine_beam_in_place(
                         isa,
                         comb,
                         &mut self.sigma[row.clone()],
                         &self.tau[row.clone()],
+                        (st.min, st.max),
                     );
-                    let s = &self.sigma[row];
-                    (st.min, st.max) = min_max_lanes(s, st.min, st.max);
-                    st.rainflow.push(s, work, sink)
+                    st.rainflow.push(&self.sigma[row], work, sink)
                 } else if stat.finite {
                     st.min = st.min.min(stat.min);
                     st.max = st.max.max(stat.max);
@@ -556,15 +596,16 @@ fn stress_rows(
     t0: usize,
     m: usize,
     out: &mut [f64],
+    stats_of: u8,
 ) -> [RowStats; LOCATION_BLOCK] {
     match isa {
-        Isa::Base => stress_rows_lanes::<4>(ct, shifted, n, t0, m, out),
+        Isa::Base => stress_rows_lanes::<4>(ct, shifted, n, t0, m, out, stats_of),
         // SAFETY: `Isa::detect` chose the variant because the CPU has the feature.
         #[cfg(target_arch = "x86_64")]
-        Isa::Avx2 => unsafe { stress_rows_avx2(ct, shifted, n, t0, m, out) },
+        Isa::Avx2 => unsafe { stress_rows_avx2(ct, shifted, n, t0, m, out, stats_of) },
         // SAFETY: as above.
         #[cfg(target_arch = "x86_64")]
-        Isa::Avx512 => unsafe { stress_rows_avx512(ct, shifted, n, t0, m, out) },
+        Isa::Avx512 => unsafe { stress_rows_avx512(ct, shifted, n, t0, m, out, stats_of) },
     }
 }
 
@@ -577,8 +618,9 @@ fn stress_rows_avx2(
     t0: usize,
     m: usize,
     out: &mut [f64],
+    stats_of: u8,
 ) -> [RowStats; LOCATION_BLOCK] {
-    stress_rows_lanes::<8>(ct, shifted, n, t0, m, out)
+    stress_rows_lanes::<8>(ct, shifted, n, t0, m, out, stats_of)
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -590,8 +632,9 @@ fn stress_rows_avx512(
     t0: usize,
     m: usize,
     out: &mut [f64],
+    stats_of: u8,
 ) -> [RowStats; LOCATION_BLOCK] {
-    stress_rows_lanes::<16>(ct, shifted, n, t0, m, out)
+    stress_rows_lanes::<16>(ct, shifted, n, t0, m, out, stats_of)
 }
 
 /// [`stress_rows`] with `L` samples per row summed in registers at a time: for each group
@@ -606,6 +649,7 @@ fn stress_rows_lanes<const L: usize>(
     t0: usize,
     m: usize,
     out: &mut [f64],
+    stats_of: u8,
 ) -> [RowStats; LOCATION_BLOCK] {
     let whole = m - m % L;
     let mut i = 0;
@@ -641,7 +685,15 @@ fn stress_rows_lanes<const L: usize>(
             out[r * SAMPLE_BLOCK + i] = s;
         }
     }
-    std::array::from_fn(|r| row_stats::<L>(&out[r * SAMPLE_BLOCK..r * SAMPLE_BLOCK + m]))
+    // A loop rather than `array::from_fn`: a closure would not inherit the caller's
+    // target features.
+    let mut stats = [RowStats::UNUSED; LOCATION_BLOCK];
+    for (r, st) in stats.iter_mut().enumerate() {
+        if stats_of & (1 << r) != 0 {
+            *st = row_stats::<L>(&out[r * SAMPLE_BLOCK..r * SAMPLE_BLOCK + m]);
+        }
+    }
+    stats
 }
 
 /// Minimum, maximum (exactly the `f64::min` / `f64::max` fold for finite stresses: a
@@ -681,68 +733,50 @@ fn row_stats<const L: usize>(s: &[f64]) -> RowStats {
     }
 }
 
-/// `out[i] = Σ_j coeff[j] · shifted[j n + t0 + i]`, summed from 0.0 in channel order with
-/// separate roundings (the reference's arithmetic), [`LANES`] samples at a time in
-/// registers (the shear stress of beam recovery points).
-#[inline]
-fn superpose_row(coeff: &[f64], shifted: &[f64], n: usize, t0: usize, out: &mut [f64]) {
-    let m = out.len();
-    let whole = m - m % LANES;
-    let mut i = 0;
-    while i < whole {
-        let mut acc = [0.0f64; LANES];
-        for (j, &c) in coeff.iter().enumerate() {
-            let base = j * n + t0 + i;
-            if let Some(g) = shifted.get(base..base + LANES) {
-                for (a, &x) in acc.iter_mut().zip(g) {
-                    *a += c * x;
-                }
-            }
-        }
-        out[i..i + LANES].copy_from_slice(&acc);
-        i += LANES;
-    }
-    for (i, o) in out.iter_mut().enumerate().skip(whole) {
-        let mut s = 0.0;
-        for (j, &c) in coeff.iter().enumerate() {
-            s += c * shifted[j * n + t0 + i];
-        }
-        *o = s;
-    }
-}
-
-/// `sigma[i] = PlaneStress::beam(sigma[i], tau[i]).combined(comb)`.
-fn combine_beam_in_place(isa: Isa, comb: Combination, sigma: &mut [f64], tau: &[f64]) {
+/// `sigma[i] = PlaneStress::beam(sigma[i], tau[i]).combined(comb)`, and the running minimum
+/// and maximum `(lo, hi)` of the combined values ([`min_max_lanes`]) updated.
+fn combine_beam_in_place(
+    isa: Isa,
+    comb: Combination,
+    sigma: &mut [f64],
+    tau: &[f64],
+    (lo, hi): (f64, f64),
+) -> (f64, f64) {
     if comb == Combination::AbsMaxPrincipal {
-        match isa {
-            Isa::Base => crate::multiaxial::beam_abs_max_principal_in_place(sigma, tau),
+        return match isa {
+            Isa::Base => {
+                crate::multiaxial::beam_abs_max_principal_in_place(sigma, tau);
+                min_max_lanes(sigma, lo, hi)
+            }
             // SAFETY: `Isa::detect` chose the variant because the CPU has the feature.
             #[cfg(target_arch = "x86_64")]
-            Isa::Avx2 => unsafe { beam_principal_avx2(sigma, tau) },
+            Isa::Avx2 => unsafe { beam_principal_avx2(sigma, tau, lo, hi) },
             // SAFETY: as above.
             #[cfg(target_arch = "x86_64")]
-            Isa::Avx512 => unsafe { beam_principal_avx512(sigma, tau) },
-        }
-        return;
+            Isa::Avx512 => unsafe { beam_principal_avx512(sigma, tau, lo, hi) },
+        };
     }
     for (s, &t) in sigma.iter_mut().zip(tau) {
         *s = PlaneStress::beam(*s, t).combined(comb);
     }
+    min_max_lanes(sigma, lo, hi)
 }
 
 /// The beam abs-max principal stress with AVX2 (the same operations, 4 samples per
-/// instruction: the same bits).
+/// instruction: the same bits), then [`min_max_lanes`].
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn beam_principal_avx2(sigma: &mut [f64], tau: &[f64]) {
-    crate::multiaxial::beam_abs_max_principal_in_place(sigma, tau)
+fn beam_principal_avx2(sigma: &mut [f64], tau: &[f64], lo: f64, hi: f64) -> (f64, f64) {
+    crate::multiaxial::beam_abs_max_principal_in_place(sigma, tau);
+    min_max_lanes(sigma, lo, hi)
 }
 
 /// As [`beam_principal_avx2`] with AVX-512 (8 samples per instruction).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
-fn beam_principal_avx512(sigma: &mut [f64], tau: &[f64]) {
-    crate::multiaxial::beam_abs_max_principal_in_place(sigma, tau)
+fn beam_principal_avx512(sigma: &mut [f64], tau: &[f64], lo: f64, hi: f64) -> (f64, f64) {
+    crate::multiaxial::beam_abs_max_principal_in_place(sigma, tau);
+    min_max_lanes(sigma, lo, hi)
 }
 
 /// Running minimum and maximum as [`min_max`], in eight interleaved lanes merged in lane
@@ -758,8 +792,10 @@ fn min_max_lanes(s: &[f64], lo: f64, hi: f64) -> (f64, f64) {
     let rest = chunks.remainder();
     for c in chunks {
         for i in 0..L {
-            los[i] = los[i].min(c[i]);
-            his[i] = his[i].max(c[i]);
+            // Compare-and-select (one vector min/max instruction); equal to `f64::min` /
+            // `f64::max` except for NaN, which the counter refuses anyway.
+            los[i] = if c[i] < los[i] { c[i] } else { los[i] };
+            his[i] = if c[i] > his[i] { c[i] } else { his[i] };
         }
     }
     let (mut lo, mut hi) = (los[0], his[0]);
@@ -1024,6 +1060,20 @@ mod tests {
         let want = superpose_reference(&sup, &acc, o, &cols).unwrap();
         let got = run_chunked(&sup, &acc, o, &loads, &[17, 2000], false);
         assert_eq!(bits(&got), bits(&want));
+        // The same bits on every vector width of the stress and combination kernels (rows
+        // of one block mixing combined and plain locations).
+        for lanes in [2, 4, 8] {
+            let mut md = MultiDamage::new(sup.clone(), acc.clone(), o).unwrap();
+            if !md.force_lanes(lanes) {
+                continue;
+            }
+            for c in (0..n).step_by(700) {
+                let e = (c + 700).min(n);
+                let part: Vec<&[f64]> = loads.iter().map(|l| &l[c..e]).collect();
+                md.push_chunk(&part).unwrap();
+            }
+            assert_eq!(bits(&md.finish()), bits(&want), "{lanes} lanes");
+        }
         // Combination::Normal with shear is bit for bit the location without shear.
         let plain = Superposition::new(ch, random(m * ch, 2e3, 5), random(ch, 5e4, 6)).unwrap();
         let p = superpose_reference(&plain, &acc, o, &cols).unwrap();
