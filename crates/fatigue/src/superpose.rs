@@ -500,6 +500,16 @@ impl MultiDamage {
 /// Tasks per rayon thread in a parallel chunk.
 const TASKS_PER_THREAD: usize = 4;
 
+/// Samples `t0..t0 + m` of a chunk of `n` samples per channel: `shifted[j n + t]` is
+/// channel j's shifted load at sample t.
+#[derive(Debug, Clone, Copy)]
+struct Window<'a> {
+    shifted: &'a [f64],
+    n: usize,
+    t0: usize,
+    m: usize,
+}
+
 /// Minimum, maximum and finiteness of a stress row.
 #[derive(Debug, Clone, Copy)]
 struct RowStats {
@@ -532,20 +542,12 @@ impl Block {
         let mut t0 = 0;
         while t0 < n {
             let m = SAMPLE_BLOCK.min(n - t0);
-            let stats = stress_rows(
-                isa,
-                &self.ct,
-                shifted,
-                n,
-                t0,
-                m,
-                &mut self.sigma,
-                self.plain,
-            );
+            let win = Window { shifted, n, t0, m };
+            let stats = stress_rows(isa, &self.ct, win, &mut self.sigma, self.plain);
             if self.combines {
                 // The shear rows of the block, by the same kernel (the same arithmetic as
                 // the normal rows: from 0.0, in channel order, separate roundings).
-                stress_rows(isa, &self.dt, shifted, n, t0, m, &mut self.tau, 0);
+                stress_rows(isa, &self.dt, win, &mut self.tau, 0);
             }
             for (r, stat) in stats.iter().enumerate().take(rows) {
                 let k = self.first + r;
@@ -591,21 +593,18 @@ impl Block {
 fn stress_rows(
     isa: Isa,
     ct: &[[f64; LOCATION_BLOCK]],
-    shifted: &[f64],
-    n: usize,
-    t0: usize,
-    m: usize,
+    win: Window<'_>,
     out: &mut [f64],
     stats_of: u8,
 ) -> [RowStats; LOCATION_BLOCK] {
     match isa {
-        Isa::Base => stress_rows_lanes::<4>(ct, shifted, n, t0, m, out, stats_of),
+        Isa::Base => stress_rows_lanes::<4>(ct, win, out, stats_of),
         // SAFETY: `Isa::detect` chose the variant because the CPU has the feature.
         #[cfg(target_arch = "x86_64")]
-        Isa::Avx2 => unsafe { stress_rows_avx2(ct, shifted, n, t0, m, out, stats_of) },
+        Isa::Avx2 => unsafe { stress_rows_avx2(ct, win, out, stats_of) },
         // SAFETY: as above.
         #[cfg(target_arch = "x86_64")]
-        Isa::Avx512 => unsafe { stress_rows_avx512(ct, shifted, n, t0, m, out, stats_of) },
+        Isa::Avx512 => unsafe { stress_rows_avx512(ct, win, out, stats_of) },
     }
 }
 
@@ -613,28 +612,22 @@ fn stress_rows(
 #[target_feature(enable = "avx2")]
 fn stress_rows_avx2(
     ct: &[[f64; LOCATION_BLOCK]],
-    shifted: &[f64],
-    n: usize,
-    t0: usize,
-    m: usize,
+    win: Window<'_>,
     out: &mut [f64],
     stats_of: u8,
 ) -> [RowStats; LOCATION_BLOCK] {
-    stress_rows_lanes::<8>(ct, shifted, n, t0, m, out, stats_of)
+    stress_rows_lanes::<8>(ct, win, out, stats_of)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
 fn stress_rows_avx512(
     ct: &[[f64; LOCATION_BLOCK]],
-    shifted: &[f64],
-    n: usize,
-    t0: usize,
-    m: usize,
+    win: Window<'_>,
     out: &mut [f64],
     stats_of: u8,
 ) -> [RowStats; LOCATION_BLOCK] {
-    stress_rows_lanes::<16>(ct, shifted, n, t0, m, out, stats_of)
+    stress_rows_lanes::<16>(ct, win, out, stats_of)
 }
 
 /// [`stress_rows`] with `L` samples per row summed in registers at a time: for each group
@@ -644,13 +637,11 @@ fn stress_rows_avx512(
 #[inline(always)]
 fn stress_rows_lanes<const L: usize>(
     ct: &[[f64; LOCATION_BLOCK]],
-    shifted: &[f64],
-    n: usize,
-    t0: usize,
-    m: usize,
+    win: Window<'_>,
     out: &mut [f64],
     stats_of: u8,
 ) -> [RowStats; LOCATION_BLOCK] {
+    let Window { shifted, n, t0, m } = win;
     let whole = m - m % L;
     let mut i = 0;
     while i < whole {
