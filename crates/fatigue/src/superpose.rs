@@ -262,6 +262,9 @@ struct Block {
     combines: bool,
     /// Bit r set: row r is counted as its normal stress (needs the row statistics of σ).
     plain: u8,
+    /// Every row is a beam point counted as its abs-max principal stress: the fused kernel
+    /// ([`principal_rows`]) computes σ, τ and the principal stress in one pass.
+    all_principal: bool,
     /// Stresses, `LOCATION_BLOCK × SAMPLE_BLOCK`, row by row.
     sigma: Vec<f64>,
     /// Shear stresses, same shape (empty without shear).
@@ -336,10 +339,12 @@ impl MultiDamage {
             };
             let mut combines = false;
             let mut plain = 0u8;
+            let mut all_principal = sup.shear.is_some();
             for k in first..first + rows {
                 if sup.combination_of(k) == Combination::Normal {
                     plain |= 1 << (k - first);
                 }
+                all_principal &= sup.combination_of(k) == Combination::AbsMaxPrincipal;
                 let acc = damage.get(k).or(damage.first()).cloned();
                 let Some(acc) = acc else { continue };
                 for (j, c) in ct.iter_mut().enumerate() {
@@ -370,6 +375,7 @@ impl MultiDamage {
                 dt,
                 combines,
                 plain,
+                all_principal,
                 sigma: vec![0.0; LOCATION_BLOCK * SAMPLE_BLOCK],
                 tau: if sup.shear.is_some() {
                     vec![0.0; LOCATION_BLOCK * SAMPLE_BLOCK]
@@ -543,6 +549,21 @@ impl Block {
         while t0 < n {
             let m = SAMPLE_BLOCK.min(n - t0);
             let win = Window { shifted, n, t0, m };
+            if self.all_principal
+                && let Some(ranges) = principal_rows(isa, &self.ct, &self.dt, win, &mut self.sigma)
+            {
+                // Fused: every σ and τ was square-safe, so every principal stress is finite.
+                for (r, (lo, hi)) in ranges.iter().enumerate().take(rows) {
+                    let row = r * SAMPLE_BLOCK..r * SAMPLE_BLOCK + m;
+                    let st = &mut self.stations[r];
+                    st.min = st.min.min(*lo);
+                    st.max = st.max.max(*hi);
+                    st.rainflow
+                        .push_finite(&self.sigma[row], work, &mut st.damage);
+                }
+                t0 += m;
+                continue;
+            }
             let stats = stress_rows(isa, &self.ct, win, &mut self.sigma, self.plain);
             if self.combines {
                 // The shear rows of the block, by the same kernel (the same arithmetic as
@@ -685,6 +706,140 @@ fn stress_rows_lanes<const L: usize>(
         }
     }
     stats
+}
+
+/// The abs-max principal stress of the [`LOCATION_BLOCK`] beam rows of a block for the
+/// window's samples, in one pass: for each group of samples the normal and shear stresses
+/// of the four rows in registers (the arithmetic of [`stress_rows`]), then the principal
+/// stress by the operations of `beam_abs_max_principal_in_place` (the same bits), into
+/// `out` (row r at `r · SAMPLE_BLOCK`), with each row's minimum and maximum. `None` (and
+/// garbage in `out`) when a σ/2 or τ is not square-safe (zero or within 1e-150..1e150):
+/// the caller then takes the general path, which uses `hypot` for those samples.
+fn principal_rows(
+    isa: Isa,
+    ct: &[[f64; LOCATION_BLOCK]],
+    dt: &[[f64; LOCATION_BLOCK]],
+    win: Window<'_>,
+    out: &mut [f64],
+) -> Option<[(f64, f64); LOCATION_BLOCK]> {
+    match isa {
+        Isa::Base => principal_rows_lanes::<2>(ct, dt, win, out),
+        // SAFETY: `Isa::detect` chose the variant because the CPU has the feature.
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx2 => unsafe { principal_rows_avx2(ct, dt, win, out) },
+        // SAFETY: as above.
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx512 => unsafe { principal_rows_avx512(ct, dt, win, out) },
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn principal_rows_avx2(
+    ct: &[[f64; LOCATION_BLOCK]],
+    dt: &[[f64; LOCATION_BLOCK]],
+    win: Window<'_>,
+    out: &mut [f64],
+) -> Option<[(f64, f64); LOCATION_BLOCK]> {
+    principal_rows_lanes::<4>(ct, dt, win, out)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn principal_rows_avx512(
+    ct: &[[f64; LOCATION_BLOCK]],
+    dt: &[[f64; LOCATION_BLOCK]],
+    win: Window<'_>,
+    out: &mut [f64],
+) -> Option<[(f64, f64); LOCATION_BLOCK]> {
+    principal_rows_lanes::<16>(ct, dt, win, out)
+}
+
+/// The abs-max principal stress of a beam point from σ and τ as
+/// `beam_abs_max_principal_in_place` computes it (`c = σ/2`, `r = √(d² + τ²)`, `c ± r`), and
+/// whether σ/2 and τ are square-safe. The value is never −0 on the safe path (c is +0 only
+/// for σ = ±0, and then c + r ≥ +0).
+#[inline(always)]
+fn principal_of(s: f64, t: f64) -> (f64, bool) {
+    use crate::multiaxial::square_safe;
+    let safe = square_safe(0.5 * s) & square_safe(t);
+    let c = 0.5 * (s + 0.0);
+    let d = 0.5 * (s - 0.0);
+    let r = (d * d + t * t).sqrt();
+    (if c >= 0.0 { c + r } else { c - r }, safe)
+}
+
+/// [`principal_rows`] with `L` samples per row in registers at a time.
+#[inline(always)]
+fn principal_rows_lanes<const L: usize>(
+    ct: &[[f64; LOCATION_BLOCK]],
+    dt: &[[f64; LOCATION_BLOCK]],
+    win: Window<'_>,
+    out: &mut [f64],
+) -> Option<[(f64, f64); LOCATION_BLOCK]> {
+    let Window { shifted, n, t0, m } = win;
+    let whole = m - m % L;
+    let mut lo = [[f64::INFINITY; L]; LOCATION_BLOCK];
+    let mut hi = [[f64::NEG_INFINITY; L]; LOCATION_BLOCK];
+    let mut unsafe_terms = [0u64; L];
+    let mut i = 0;
+    while i < whole {
+        let mut sa = [[0.0f64; L]; LOCATION_BLOCK];
+        let mut ta = [[0.0f64; L]; LOCATION_BLOCK];
+        for (j, (c, d)) in ct.iter().zip(dt).enumerate() {
+            let base = j * n + t0 + i;
+            let Some(x) = shifted.get(base..base + L) else {
+                break;
+            };
+            let Ok(x) = <&[f64; L]>::try_from(x) else {
+                break;
+            };
+            let x: [f64; L] = *x;
+            for r in 0..LOCATION_BLOCK {
+                let (c, d) = (c[r], d[r]);
+                for l in 0..L {
+                    sa[r][l] += c * x[l];
+                    ta[r][l] += d * x[l];
+                }
+            }
+        }
+        for r in 0..LOCATION_BLOCK {
+            let mut p = [0.0f64; L];
+            for l in 0..L {
+                let (v, ok) = principal_of(sa[r][l], ta[r][l]);
+                p[l] = v;
+                unsafe_terms[l] |= u64::from(!ok);
+                lo[r][l] = if v < lo[r][l] { v } else { lo[r][l] };
+                hi[r][l] = if v > hi[r][l] { v } else { hi[r][l] };
+            }
+            if let Some(o) = out.get_mut(r * SAMPLE_BLOCK + i..r * SAMPLE_BLOCK + i + L) {
+                o.copy_from_slice(&p);
+            }
+        }
+        i += L;
+    }
+    let mut ranges = [(f64::INFINITY, f64::NEG_INFINITY); LOCATION_BLOCK];
+    let mut all_safe = unsafe_terms.iter().all(|&u| u == 0);
+    for (r, range) in ranges.iter_mut().enumerate() {
+        for l in 0..L {
+            range.0 = range.0.min(lo[r][l]);
+            range.1 = range.1.max(hi[r][l]);
+        }
+        for i in whole..m {
+            let (mut s, mut t) = (0.0, 0.0);
+            for (j, (c, d)) in ct.iter().zip(dt).enumerate() {
+                let x = shifted[j * n + t0 + i];
+                s += c[r] * x;
+                t += d[r] * x;
+            }
+            let (p, ok) = principal_of(s, t);
+            out[r * SAMPLE_BLOCK + i] = p;
+            all_safe &= ok;
+            range.0 = range.0.min(p);
+            range.1 = range.1.max(p);
+        }
+    }
+    all_safe.then_some(ranges)
 }
 
 /// Minimum, maximum (exactly the `f64::min` / `f64::max` fold for finite stresses: a
@@ -1071,6 +1226,46 @@ mod tests {
         assert_eq!(bits(&got[2..3]), bits(&p[2..3]));
         // Abs-max principal differs from the normal stress where there is shear.
         assert_ne!(got[0].damage.damage, p[0].damage.damage);
+    }
+
+    /// Blocks whose rows are all abs-max principal take the fused kernel: the reference's
+    /// bits on every vector width, also when a block holds stresses that are not
+    /// square-safe (tiny but non-zero: the general path with `hypot` for that window).
+    #[test]
+    fn val_fused_principal_blocks_equal_slow_reference_bitwise() {
+        let (m, ch, n) = (9, 4, 2500);
+        let loads = walks(ch, n, 1e4, 21);
+        let mut normal = random(m * ch, 2e3, 22);
+        // Location 5: σ coefficients so small that σ/2 leaves the square-safe range.
+        for c in &mut normal[5 * ch..6 * ch] {
+            *c *= 1e-158;
+        }
+        let sup = Superposition::new(ch, normal, random(ch, 5e4, 23))
+            .unwrap()
+            .with_shear(
+                random(m * ch, 1e3, 24),
+                vec![Combination::AbsMaxPrincipal; m],
+            )
+            .unwrap();
+        let acc = accumulators(m);
+        let o = opts(0.0, ResidueRule::HalfCycles);
+        let cols: Vec<&[f64]> = loads.iter().map(|l| &l[..]).collect();
+        let want = superpose_reference(&sup, &acc, o, &cols).unwrap();
+        assert!(want.iter().all(|l| l.damage.cycles > 100.0));
+        for lanes in [2, 4, 8] {
+            let mut md = MultiDamage::new(sup.clone(), acc.clone(), o).unwrap();
+            if !md.force_lanes(lanes) {
+                continue;
+            }
+            for c in (0..n).step_by(1100) {
+                let e = (c + 1100).min(n);
+                let part: Vec<&[f64]> = loads.iter().map(|l| &l[c..e]).collect();
+                md.push_chunk(&part).unwrap();
+            }
+            assert_eq!(bits(&md.finish()), bits(&want), "{lanes} lanes");
+        }
+        let got = run_chunked(&sup, &acc, o, &loads, &[4096], true);
+        assert_eq!(bits(&got), bits(&want));
     }
 
     #[test]
