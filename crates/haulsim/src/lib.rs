@@ -112,8 +112,8 @@ pub use scenario::{
 pub use sha256::sha256_hex;
 pub use sim_stage::{LiftOff, NamedStatics, NamedStats, SimReport, WheelContact};
 pub use sink::{
-    ChannelStats, Chunk, Column, CsvSink, NumberFormat, RecordSink, RowStats, Schema,
-    SelectColumns, StatisticsSink,
+    BackgroundSink, ChannelStats, Chunk, Column, CsvSink, NumberFormat, RecordSink, RowStats,
+    Schema, SelectColumns, StatisticsSink,
 };
 pub use study_stage::{
     CaseSummary, HeightFit, PAPER_CORRELATIONS, PAPER_POINTS_H012, PEAK_CHANNELS, Shard, ShardInfo,

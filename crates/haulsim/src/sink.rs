@@ -307,6 +307,116 @@ impl CsvSink {
     }
 }
 
+/// What the caller of a [`BackgroundSink`] hands to its thread.
+enum Handoff {
+    Begin(Schema),
+    Chunk { start: u64, columns: Vec<Vec<f64>> },
+    Finish,
+}
+
+/// Runs another sink (a file writer) on a thread of its own: each chunk is copied and
+/// handed over (at most two wait), so formatting and writing overlap the simulation and
+/// the fatigue counting of the next chunks. The inner sink sees the same calls in the same
+/// order, so it writes the same bytes. An error of the inner sink is returned by the next
+/// call (at the latest by [`RecordSink::finish`]); dropping the sink without `finish` waits
+/// for the thread and leaves the file unfinished (the run's outputs are then discarded).
+pub struct BackgroundSink {
+    tx: Option<std::sync::mpsc::SyncSender<Handoff>>,
+    /// Column buffers back from the thread, for reuse.
+    free: std::sync::mpsc::Receiver<Vec<Vec<f64>>>,
+    thread: Option<std::thread::JoinHandle<Result<()>>>,
+}
+
+impl BackgroundSink {
+    /// Starts the thread that drives `inner`.
+    pub fn new(mut inner: Box<dyn RecordSink + Send>) -> Result<BackgroundSink> {
+        let (tx, rx) = std::sync::mpsc::sync_channel::<Handoff>(2);
+        let (free_tx, free) = std::sync::mpsc::channel::<Vec<Vec<f64>>>();
+        let thread = std::thread::Builder::new()
+            .name("haulsim-writer".into())
+            .spawn(move || -> Result<()> {
+                while let Ok(msg) = rx.recv() {
+                    match msg {
+                        Handoff::Begin(schema) => inner.begin(&schema)?,
+                        Handoff::Chunk { start, columns } => {
+                            let cols: Vec<&[f64]> = columns.iter().map(|c| &c[..]).collect();
+                            inner.chunk(&Chunk::new(start, cols))?;
+                            // The buffers back (ignored once the caller is gone).
+                            let _ = free_tx.send(columns);
+                        }
+                        Handoff::Finish => return inner.finish(),
+                    }
+                }
+                // The caller went away without `finish`: leave the file unfinished.
+                Ok(())
+            })
+            .map_err(|e| Error::internal(format!("cannot start the writer thread: {e}")))?;
+        Ok(BackgroundSink {
+            tx: Some(tx),
+            free,
+            thread: Some(thread),
+        })
+    }
+
+    /// Hands `msg` to the thread; if the thread has stopped (an error of the inner sink),
+    /// its error.
+    fn send(&mut self, msg: Handoff) -> Result<()> {
+        let sent = self.tx.as_ref().map(|tx| tx.send(msg).is_ok());
+        if sent == Some(true) {
+            return Ok(());
+        }
+        self.tx = None;
+        match self.join() {
+            Err(e) => Err(e),
+            Ok(()) => Err(Error::internal("the writer thread stopped early")),
+        }
+    }
+
+    /// Waits for the thread and returns its result.
+    fn join(&mut self) -> Result<()> {
+        match self.thread.take() {
+            Some(t) => t
+                .join()
+                .unwrap_or_else(|_| Err(Error::internal("the writer thread panicked"))),
+            None => Ok(()),
+        }
+    }
+}
+
+impl RecordSink for BackgroundSink {
+    fn begin(&mut self, schema: &Schema) -> Result<()> {
+        self.send(Handoff::Begin(schema.clone()))
+    }
+
+    fn chunk(&mut self, chunk: &Chunk<'_>) -> Result<()> {
+        let mut columns = self.free.try_recv().unwrap_or_default();
+        columns.resize_with(chunk.columns().len(), Vec::new);
+        for (dst, src) in columns.iter_mut().zip(chunk.columns()) {
+            dst.clear();
+            dst.extend_from_slice(src);
+        }
+        self.send(Handoff::Chunk {
+            start: chunk.start(),
+            columns,
+        })
+    }
+
+    fn finish(&mut self) -> Result<()> {
+        self.send(Handoff::Finish)?;
+        self.tx = None;
+        self.join()
+    }
+}
+
+impl Drop for BackgroundSink {
+    fn drop(&mut self) {
+        // Closing the channel ends the thread's loop; wait for it so that no write
+        // outlives the sink.
+        self.tx = None;
+        let _ = self.join();
+    }
+}
+
 /// Appends `v` to `buf` in `format` (shortest round trip, or an integer).
 #[inline]
 pub fn push_number(buf: &mut Vec<u8>, v: f64, format: NumberFormat, ryu: &mut ryu::Buffer) {
@@ -716,6 +826,107 @@ impl ColumnBuffer {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A sink that records its calls and fails on the chunk starting at `fail_at`.
+    struct Recorder {
+        calls: std::sync::Arc<std::sync::Mutex<Vec<String>>>,
+        fail_at: Option<u64>,
+    }
+
+    impl RecordSink for Recorder {
+        fn begin(&mut self, schema: &Schema) -> Result<()> {
+            self.calls
+                .lock()
+                .unwrap()
+                .push(format!("begin {}", schema.names().join(",")));
+            Ok(())
+        }
+        fn chunk(&mut self, chunk: &Chunk<'_>) -> Result<()> {
+            if Some(chunk.start()) == self.fail_at {
+                return Err(Error::internal(format!("refused chunk {}", chunk.start())));
+            }
+            let first: Vec<String> = chunk.columns().iter().map(|c| format!("{:?}", c)).collect();
+            self.calls
+                .lock()
+                .unwrap()
+                .push(format!("chunk {} {}", chunk.start(), first.join(";")));
+            Ok(())
+        }
+        fn finish(&mut self) -> Result<()> {
+            self.calls.lock().unwrap().push("finish".into());
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn background_sink_writes_the_same_bytes_and_passes_errors_on() {
+        let dir = std::env::temp_dir().join(format!("haulsim-bg-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let schema = Schema::new(
+            "t",
+            vec![
+                Column::new("t_s", "s", "time"),
+                Column::new("F_N", "N", "force"),
+            ],
+        );
+        let t: Vec<f64> = (0..5000).map(|i| i as f64 * 0.005).collect();
+        let f: Vec<f64> = (0..5000).map(|i| (i as f64 * 0.37).sin() * 1e4).collect();
+        let write = |sink: &mut dyn RecordSink| {
+            sink.begin(&schema).unwrap();
+            for start in (0..t.len()).step_by(700) {
+                let end = (start + 700).min(t.len());
+                sink.chunk(&Chunk::new(
+                    start as u64,
+                    vec![&t[start..end], &f[start..end]],
+                ))
+                .unwrap();
+            }
+            sink.finish().unwrap();
+        };
+        let (a, b) = (dir.join("direct.csv"), dir.join("background.csv"));
+        write(&mut CsvSink::create(&a).unwrap());
+        write(&mut BackgroundSink::new(Box::new(CsvSink::create(&b).unwrap())).unwrap());
+        assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
+
+        // The inner sink sees the same calls in order; its error reaches the caller.
+        let calls = std::sync::Arc::new(std::sync::Mutex::new(Vec::new()));
+        let mut ok = BackgroundSink::new(Box::new(Recorder {
+            calls: calls.clone(),
+            fail_at: None,
+        }))
+        .unwrap();
+        ok.begin(&schema).unwrap();
+        ok.chunk(&Chunk::new(0, vec![&t[..2], &f[..2]])).unwrap();
+        ok.chunk(&Chunk::new(2, vec![&t[2..3], &f[2..3]])).unwrap();
+        ok.finish().unwrap();
+        let got = calls.lock().unwrap().clone();
+        assert_eq!(got.len(), 4);
+        assert_eq!(got[0], "begin t_s,F_N");
+        assert!(got[1].starts_with("chunk 0 [0.0, 0.005]"), "{}", got[1]);
+        assert!(got[2].starts_with("chunk 2 [0.01]"), "{}", got[2]);
+        assert_eq!(got[3], "finish");
+
+        let mut bad = BackgroundSink::new(Box::new(Recorder {
+            calls: std::sync::Arc::new(std::sync::Mutex::new(Vec::new())),
+            fail_at: Some(1),
+        }))
+        .unwrap();
+        bad.begin(&schema).unwrap();
+        bad.chunk(&Chunk::new(0, vec![&t[..1], &f[..1]])).unwrap();
+        // The failing chunk is handed over; its error comes with a later call at the latest.
+        let mut seen = bad.chunk(&Chunk::new(1, vec![&t[1..2], &f[1..2]])).err();
+        for k in 2..10u64 {
+            if seen.is_some() {
+                break;
+            }
+            seen = bad.chunk(&Chunk::new(k, vec![&t[..1], &f[..1]])).err();
+        }
+        let e = seen
+            .or_else(|| bad.finish().err())
+            .expect("the inner error");
+        assert!(e.to_string().contains("refused chunk 1"), "{e}");
+        std::fs::remove_dir_all(&dir).ok();
+    }
 
     #[test]
     fn csv_sink_writes_a_plain_table_that_round_trips() {

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use crate::error::{Error, Result};
 use crate::scenario::{FileFormat, Scenario};
-use crate::sink::{Chunk, CsvSink, RecordSink, Schema};
+use crate::sink::{BackgroundSink, Chunk, CsvSink, RecordSink, Schema};
 
 /// Maps a `haulsim-io` error: OS write failures keep their kind, bad content is an input
 /// error naming the file, misuse is internal.
@@ -155,7 +155,9 @@ pub fn format_sink(
     };
     let path = stem.with_extension(ext);
     Ok(Some(match format {
-        FileFormat::Csv => Box::new(CsvSink::create(&path)?),
+        // CSV formatting (the costly writer) on a thread of its own, overlapping the
+        // simulation and the fatigue counting (the same bytes).
+        FileFormat::Csv => Box::new(BackgroundSink::new(Box::new(CsvSink::create(&path)?))?),
         _ => Box::new(TableFileSink::new(
             &path,
             metadata,
