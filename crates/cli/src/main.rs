@@ -743,7 +743,8 @@ fn main() -> ExitCode {
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e}");
+            // A file that failed in the staging directory is named as the output file.
+            eprintln!("error: {}", haulsim::output::unstage(&e.to_string()));
             ExitCode::from(e.exit_code())
         }
     }

@@ -34,6 +34,34 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
 
+/// `text` (an error message) with the staging directories of this process shown as the
+/// output directories they stand for: `.../.haulsim-staging-out-<pid>/loads.csv` becomes
+/// `.../out/loads.csv`, the file the user asked for (a failed command leaves it as it was).
+pub fn unstage(text: &str) -> String {
+    unstage_pid(text, std::process::id())
+}
+
+fn unstage_pid(text: &str, pid: u32) -> String {
+    let tail = format!("-{pid}");
+    let mut out = String::with_capacity(text.len());
+    let mut rest = text;
+    while let Some(at) = rest.find(STAGING_PREFIX) {
+        out.push_str(&rest[..at]);
+        let after = &rest[at + STAGING_PREFIX.len()..];
+        // The directory name ends at the next path separator (or at the end of a word).
+        let end = after
+            .find(|c: char| c == '/' || c == '\\' || c.is_whitespace() || c == ':')
+            .unwrap_or(after.len());
+        match after[..end].strip_suffix(&tail) {
+            Some(name) if !name.is_empty() => out.push_str(name),
+            _ => out.push_str(&rest[at..at + STAGING_PREFIX.len() + end]),
+        }
+        rest = &after[end..];
+    }
+    out.push_str(rest);
+    out
+}
+
 /// Name of the manifest file in every output directory.
 pub const MANIFEST: &str = "manifest.json";
 
@@ -434,6 +462,32 @@ mod tests {
         let _ = fs::remove_dir_all(&d);
         fs::create_dir_all(&d).unwrap();
         d
+    }
+
+    #[test]
+    fn unstage_shows_the_output_directory() {
+        assert_eq!(
+            unstage_pid(
+                "/a/.haulsim-staging-out-77/loads.csv: cannot write: full",
+                77
+            ),
+            "/a/out/loads.csv: cannot write: full"
+        );
+        assert_eq!(
+            unstage_pid(
+                "x .haulsim-staging-my-run-2-77/a.csv and .haulsim-staging-b-77",
+                77
+            ),
+            "x my-run-2/a.csv and b"
+        );
+        // Another process's directory, or no pid: unchanged.
+        for t in [
+            "/a/.haulsim-staging-out-78/l.csv",
+            "/a/.haulsim-staging-out/l.csv",
+        ] {
+            assert_eq!(unstage_pid(t, 77), t);
+        }
+        assert_eq!(unstage_pid("plain text", 77), "plain text");
     }
 
     #[test]
