@@ -165,23 +165,38 @@ pub(crate) fn radius_of(d: f64, t: f64) -> f64 {
     }
 }
 
+/// Whether the beam state `(sigma, tau)` takes the direct formula of
+/// [`beam_abs_max_principal_fast`]: σ/2 and τ both [`square_safe`].
+#[inline(always)]
+pub(crate) fn beam_square_safe(sigma: f64, tau: f64) -> bool {
+    square_safe(0.5 * sigma) & square_safe(tau)
+}
+
+/// The abs-max principal stress of the beam state `(sigma, tau)` by the terms of
+/// `abs_max_principal` with syy = 0 (c = σ/2, d = σ/2, r = √(d² + τ²), c ± r): bit for bit
+/// `PlaneStress::beam(sigma, tau).abs_max_principal()` where [`beam_square_safe`] holds.
+/// Never −0 there (c is +0 only for σ = ±0, and then c + r ≥ +0).
+#[inline(always)]
+pub(crate) fn beam_abs_max_principal_fast(sigma: f64, tau: f64) -> f64 {
+    let c = 0.5 * (sigma + 0.0);
+    let d = 0.5 * (sigma - 0.0);
+    let r = (d * d + tau * tau).sqrt();
+    if c >= 0.0 { c + r } else { c - r }
+}
+
 /// `sigma[i]` ← the abs-max principal stress of the beam state `(sigma[i], tau[i])`, bit
 /// for bit `PlaneStress::beam(sigma[i], tau[i]).abs_max_principal()`; when every value is
-/// [`square_safe`] (always, for real stresses) by a loop without branches or calls, which
-/// the compiler vectorises.
+/// [`beam_square_safe`] (always, for real stresses) by a loop without branches or calls,
+/// which the compiler vectorises.
 #[inline(always)]
 pub(crate) fn beam_abs_max_principal_in_place(sigma: &mut [f64], tau: &[f64]) {
     let mut unsafe_terms = 0u64;
     for (&s, &t) in sigma.iter().zip(tau.iter()) {
-        unsafe_terms |= u64::from(!square_safe(0.5 * s)) | u64::from(!square_safe(t));
+        unsafe_terms |= u64::from(!beam_square_safe(s, t));
     }
     if unsafe_terms == 0 {
         for (s, &t) in sigma.iter_mut().zip(tau) {
-            // The terms of `abs_max_principal` with syy = 0: c = σ/2, d = σ/2.
-            let c = 0.5 * (*s + 0.0);
-            let d = 0.5 * (*s - 0.0);
-            let r = (d * d + t * t).sqrt();
-            *s = if c >= 0.0 { c + r } else { c - r };
+            *s = beam_abs_max_principal_fast(*s, t);
         }
     } else {
         for (s, &t) in sigma.iter_mut().zip(tau) {

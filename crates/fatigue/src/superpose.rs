@@ -56,7 +56,9 @@ use thiserror::Error;
 use crate::cycle::{Cycle, CycleSink};
 use crate::damage::{DamageAccumulator, DamageReport};
 use crate::error::RainflowError;
-use crate::multiaxial::{Combination, PlaneStress, StressState};
+use crate::multiaxial::{
+    Combination, PlaneStress, StressState, beam_abs_max_principal_fast, beam_square_safe,
+};
 use crate::rainflow::{CounterState, Rainflow, RainflowOptions, Workspace, count_into};
 
 /// Locations per block of the stress computation (rows whose sums share one read of the
@@ -711,7 +713,7 @@ fn stress_rows_lanes<const L: usize>(
 /// The abs-max principal stress of the [`LOCATION_BLOCK`] beam rows of a block for the
 /// window's samples, in one pass: for each group of samples the normal and shear stresses
 /// of the four rows in registers (the arithmetic of [`stress_rows`]), then the principal
-/// stress by the operations of `beam_abs_max_principal_in_place` (the same bits), into
+/// stress by the operations of `multiaxial::beam_abs_max_principal_fast` (the same bits), into
 /// `out` (row r at `r · SAMPLE_BLOCK`), with each row's minimum and maximum. `None` (and
 /// garbage in `out`) when a σ/2 or τ is not square-safe (zero or within 1e-150..1e150):
 /// the caller then takes the general path, which uses `hypot` for those samples.
@@ -755,20 +757,6 @@ fn principal_rows_avx512(
     principal_rows_lanes::<16>(ct, dt, win, out)
 }
 
-/// The abs-max principal stress of a beam point from σ and τ as
-/// `beam_abs_max_principal_in_place` computes it (`c = σ/2`, `r = √(d² + τ²)`, `c ± r`), and
-/// whether σ/2 and τ are square-safe. The value is never −0 on the safe path (c is +0 only
-/// for σ = ±0, and then c + r ≥ +0).
-#[inline(always)]
-fn principal_of(s: f64, t: f64) -> (f64, bool) {
-    use crate::multiaxial::square_safe;
-    let safe = square_safe(0.5 * s) & square_safe(t);
-    let c = 0.5 * (s + 0.0);
-    let d = 0.5 * (s - 0.0);
-    let r = (d * d + t * t).sqrt();
-    (if c >= 0.0 { c + r } else { c - r }, safe)
-}
-
 /// [`principal_rows`] with `L` samples per row in registers at a time.
 #[inline(always)]
 fn principal_rows_lanes<const L: usize>(
@@ -806,9 +794,10 @@ fn principal_rows_lanes<const L: usize>(
         for r in 0..LOCATION_BLOCK {
             let mut p = [0.0f64; L];
             for l in 0..L {
-                let (v, ok) = principal_of(sa[r][l], ta[r][l]);
+                let (s, t) = (sa[r][l], ta[r][l]);
+                let v = beam_abs_max_principal_fast(s, t);
                 p[l] = v;
-                unsafe_terms[l] |= u64::from(!ok);
+                unsafe_terms[l] |= u64::from(!beam_square_safe(s, t));
                 lo[r][l] = if v < lo[r][l] { v } else { lo[r][l] };
                 hi[r][l] = if v > hi[r][l] { v } else { hi[r][l] };
             }
@@ -832,9 +821,9 @@ fn principal_rows_lanes<const L: usize>(
                 s += c[r] * x;
                 t += d[r] * x;
             }
-            let (p, ok) = principal_of(s, t);
+            let p = beam_abs_max_principal_fast(s, t);
             out[r * SAMPLE_BLOCK + i] = p;
-            all_safe &= ok;
+            all_safe &= beam_square_safe(s, t);
             range.0 = range.0.min(p);
             range.1 = range.1.max(p);
         }
