@@ -6,21 +6,21 @@
 //! `cargo bench -p haulsim-fatigue --bench superpose`
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use fatigue::{
-    BelowKnee, DamageAccumulator, MeanStressCorrection, MultiDamage, RainflowOptions, SnCurve,
-    StressMeasure, Superposition,
-};
+use fatigue::{MultiDamage, RainflowOptions, Superposition};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha20Rng;
 use std::hint::black_box;
 
+#[path = "superpose_common.rs"]
+mod common;
 #[path = "walk.rs"]
 mod walk;
+
+use common::CHUNK;
 
 const M: usize = 1000;
 const CH: usize = 8;
 const N: usize = 200_000;
-const CHUNK: usize = 4096;
 
 fn bench(c: &mut Criterion) {
     let loads: Vec<Vec<f64>> = (0..CH)
@@ -36,16 +36,7 @@ fn bench(c: &mut Criterion) {
         .map(|_| 100.0 * (2.0 * rng.random::<f64>() - 1.0))
         .collect();
     let sup = Superposition::new(CH, coeffs, vec![0.0; CH]).unwrap();
-    let sn = SnCurve::from_reference_point(
-        StressMeasure::Range,
-        90e6,
-        2e6,
-        3.0,
-        5e6,
-        BelowKnee::Slope(5.0),
-    )
-    .unwrap();
-    let acc = DamageAccumulator::new(sn, MeanStressCorrection::None).unwrap();
+    let acc = common::category_90();
     let mut g = c.benchmark_group("superpose_1000x8x200k");
     g.throughput(Throughput::Elements((M * N) as u64));
     g.sample_size(10);

@@ -15,24 +15,16 @@
 use std::io::Write;
 use std::time::Instant;
 
-use fatigue::{
-    BelowKnee, DamageAccumulator, MeanStressCorrection, MultiDamage, RainflowOptions, SnCurve,
-    StressMeasure, Superposition,
-};
+use fatigue::{DamageAccumulator, MultiDamage, RainflowOptions, Superposition};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha20Rng;
 
+#[path = "../benches/superpose_common.rs"]
+mod common;
 #[path = "../benches/walk.rs"]
 mod walk;
 
-const CHUNK: usize = 4096;
-
-fn arg(i: usize, default: usize) -> usize {
-    std::env::args()
-        .nth(i)
-        .and_then(|s| s.replace('_', "").parse::<f64>().ok())
-        .map_or(default, |v| v as usize)
-}
+use common::{CHUNK, arg, thread_cpu_s};
 
 fn write_f64(path: &std::path::Path, x: &[f64]) -> std::io::Result<()> {
     let mut f = std::io::BufWriter::new(std::fs::File::create(path)?);
@@ -40,14 +32,6 @@ fn write_f64(path: &std::path::Path, x: &[f64]) -> std::io::Result<()> {
         f.write_all(&v.to_le_bytes())?;
     }
     f.flush()
-}
-
-/// CPU time of the calling thread [s] (Linux: `/proc/thread-self/schedstat`, nanoseconds
-/// on the CPU), the figure that the load of a shared machine does not inflate.
-fn thread_cpu_s() -> Option<f64> {
-    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
-    let ns: f64 = text.split_whitespace().next()?.parse().ok()?;
-    Some(ns * 1e-9)
 }
 
 fn run(
@@ -84,15 +68,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .map(|_| 100.0 * (2.0 * rng.random::<f64>() - 1.0))
         .collect();
     let sup = Superposition::new(ch, coeffs.clone(), vec![0.0; ch])?;
-    let sn = SnCurve::from_reference_point(
-        StressMeasure::Range,
-        90e6,
-        2e6,
-        3.0,
-        5e6,
-        BelowKnee::Slope(5.0),
-    )?;
-    let acc = DamageAccumulator::new(sn, MeanStressCorrection::None)?;
+    let acc = common::category_90();
     let mut best = [f64::INFINITY; 2];
     let mut best_cpu = f64::INFINITY;
     let mut out = Vec::new();
@@ -146,7 +122,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                  \"reference_range_Pa\": 90e6, \"reference_cycles\": 2e6, \"slope\": 3.0, \
                  \"knee_cycles\": 5e6, \"slope_below_knee\": 5.0, \"knee_range_Pa\": {:e}, \
                  \"serial_s\": {}, \"parallel_s\": {}}}\n",
-                sn.knee_stress, best[0], best[1]
+                acc.curve().knee_stress,
+                best[0],
+                best[1]
             ),
         )?;
     }

@@ -14,29 +14,15 @@
 use std::time::Instant;
 
 use fatigue::multiaxial::Combination;
-use fatigue::{
-    BelowKnee, DamageAccumulator, MeanStressCorrection, MultiDamage, RainflowOptions, SnCurve,
-    StressMeasure, Superposition,
-};
+use fatigue::{MultiDamage, RainflowOptions, Superposition};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha20Rng;
 
-const CHUNK: usize = 4096;
+#[path = "../benches/superpose_common.rs"]
+mod common;
+
+use common::{CHUNK, arg, thread_cpu_s};
 const RATE_HZ: f64 = 200.0;
-
-fn arg(i: usize, default: usize) -> usize {
-    std::env::args()
-        .nth(i)
-        .and_then(|s| s.replace('_', "").parse::<f64>().ok())
-        .map_or(default, |v| v as usize)
-}
-
-/// CPU time of the calling thread [s] (Linux: `/proc/thread-self/schedstat`).
-fn thread_cpu_s() -> Option<f64> {
-    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
-    let ns: f64 = text.split_whitespace().next()?.parse().ok()?;
-    Some(ns * 1e-9)
-}
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let (m, ch, n, runs) = (arg(1, 3716), arg(2, 6), arg(3, 72_000), arg(4, 3).max(1));
@@ -70,15 +56,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .collect();
     let sup = Superposition::new(ch, normal, vec![0.0; ch])?
         .with_shear(shear, vec![Combination::AbsMaxPrincipal; m])?;
-    let sn = SnCurve::from_reference_point(
-        StressMeasure::Range,
-        90e6,
-        2e6,
-        3.0,
-        5e6,
-        BelowKnee::Slope(5.0),
-    )?;
-    let acc = DamageAccumulator::new(sn, MeanStressCorrection::None)?;
+    let acc = common::category_90();
     let options = RainflowOptions {
         hysteresis: 1e5,
         ..RainflowOptions::default()
