@@ -339,14 +339,14 @@ impl MultiDamage {
                 Some(_) => vec![[0.0; LOCATION_BLOCK]; ch],
                 None => Vec::new(),
             };
-            let mut combines = false;
             let mut plain = 0u8;
             let mut all_principal = sup.shear.is_some();
             for k in first..first + rows {
-                if sup.combination_of(k) == Combination::Normal {
+                let comb = sup.combination_of(k);
+                if comb == Combination::Normal {
                     plain |= 1 << (k - first);
                 }
-                all_principal &= sup.combination_of(k) == Combination::AbsMaxPrincipal;
+                all_principal &= comb == Combination::AbsMaxPrincipal;
                 let acc = damage.get(k).or(damage.first()).cloned();
                 let Some(acc) = acc else { continue };
                 for (j, c) in ct.iter_mut().enumerate() {
@@ -356,7 +356,6 @@ impl MultiDamage {
                     for (j, d) in dt.iter_mut().enumerate() {
                         d[k - first] = shear[k * ch + j];
                     }
-                    combines |= sup.combination_of(k) != Combination::Normal;
                 }
                 stations.push(Station {
                     rainflow: CounterState::new(options).map_err(|source| {
@@ -375,7 +374,8 @@ impl MultiDamage {
                 stations,
                 ct,
                 dt,
-                combines,
+                // (without shear every row is plain)
+                combines: plain.count_ones() < rows as u32,
                 plain,
                 all_principal,
                 sigma: vec![0.0; LOCATION_BLOCK * SAMPLE_BLOCK],
