@@ -102,6 +102,7 @@ mod powi;
 pub mod rainflow;
 pub mod reference;
 pub mod residue;
+pub mod screen;
 pub mod sn;
 pub mod superpose;
 pub mod turning;
@@ -115,5 +116,7 @@ pub use meanstress::{FkmRegion, MeanStressCorrection, fkm_region, fkm_sensitivit
 pub use rainflow::{Method, Rainflow, RainflowOptions, Summary, count_into, rainflow};
 pub use residue::ResidueRule;
 pub use sn::{BelowKnee, SnCurve, StressMeasure, haibach_slope};
-pub use superpose::{LocationDamage, MultiDamage, SuperposeError, Superposition};
+pub use superpose::{
+    Envelope, LocationDamage, MultiDamage, StressEnvelopes, SuperposeError, Superposition,
+};
 pub use turning::{Reversal, TurningPoints, reversals};

@@ -196,6 +196,38 @@ impl Superposition {
         Ok(self)
     }
 
+    /// The superposition of the locations `rows` only, in that order (an index beyond the
+    /// last location is an error).
+    pub fn select(&self, rows: &[usize]) -> Result<Superposition, SuperposeError> {
+        let ch = self.channels;
+        let pick = |v: &[f64]| -> Result<Vec<f64>, SuperposeError> {
+            let mut out = Vec::with_capacity(rows.len() * ch);
+            for &k in rows {
+                let row = v.get(k * ch..(k + 1) * ch).ok_or(SuperposeError::Shape {
+                    what: "rows".into(),
+                    expected: self.locations,
+                    found: k + 1,
+                })?;
+                out.extend_from_slice(row);
+            }
+            Ok(out)
+        };
+        Ok(Superposition {
+            channels: ch,
+            locations: rows.len(),
+            normal: pick(&self.normal)?,
+            offsets: self.offsets.clone(),
+            shear: match &self.shear {
+                Some(s) => Some(pick(s)?),
+                None => None,
+            },
+            combination: match self.shear {
+                Some(_) => rows.iter().map(|&k| self.combination_of(k)).collect(),
+                None => Vec::new(),
+            },
+        })
+    }
+
     /// Number of load channels.
     pub fn channels(&self) -> usize {
         self.channels
@@ -254,6 +286,8 @@ struct Station {
 struct Block {
     /// Index of the first location.
     first: usize,
+    /// Locations in the block (1..=LOCATION_BLOCK).
+    rows: usize,
     stations: Vec<Station>,
     /// The normal-stress coefficients of the block, channel by channel: `ct[j][r]` of the
     /// block's row r (rows beyond the last location are zero).
@@ -329,35 +363,15 @@ impl MultiDamage {
         if damage.len() != 1 {
             check_len("damage", m, damage.len())?;
         }
-        let ch = sup.channels;
-        let mut blocks = Vec::with_capacity(m.div_ceil(LOCATION_BLOCK));
-        for first in (0..m).step_by(LOCATION_BLOCK) {
-            let rows = LOCATION_BLOCK.min(m - first);
-            let mut stations = Vec::with_capacity(rows);
-            let mut ct = vec![[0.0; LOCATION_BLOCK]; ch];
-            let mut dt = match sup.shear {
-                Some(_) => vec![[0.0; LOCATION_BLOCK]; ch],
-                None => Vec::new(),
-            };
-            let mut plain = 0u8;
-            let mut all_principal = sup.shear.is_some();
-            for k in first..first + rows {
-                let comb = sup.combination_of(k);
-                if comb == Combination::Normal {
-                    plain |= 1 << (k - first);
-                }
-                all_principal &= comb == Combination::AbsMaxPrincipal;
-                let acc = damage.get(k).or(damage.first()).cloned();
-                let Some(acc) = acc else { continue };
-                for (j, c) in ct.iter_mut().enumerate() {
-                    c[k - first] = sup.normal[k * ch + j];
-                }
-                if let Some(shear) = &sup.shear {
-                    for (j, d) in dt.iter_mut().enumerate() {
-                        d[k - first] = shear[k * ch + j];
-                    }
-                }
-                stations.push(Station {
+        let mut blocks = Block::all(&sup);
+        for b in &mut blocks {
+            b.stations.reserve(b.rows);
+            for k in b.first..b.first + b.rows {
+                let Some(acc) = damage.get(k).or(damage.first()).cloned() else {
+                    check_len("damage", m, damage.len())?;
+                    continue;
+                };
+                b.stations.push(Station {
                     rainflow: CounterState::new(options).map_err(|source| {
                         SuperposeError::Rainflow {
                             location: k,
@@ -369,22 +383,6 @@ impl MultiDamage {
                     max: f64::NEG_INFINITY,
                 });
             }
-            blocks.push(Block {
-                first,
-                stations,
-                ct,
-                dt,
-                // (without shear every row is plain)
-                combines: plain.count_ones() < rows as u32,
-                plain,
-                all_principal,
-                sigma: vec![0.0; LOCATION_BLOCK * SAMPLE_BLOCK],
-                tau: if sup.shear.is_some() {
-                    vec![0.0; LOCATION_BLOCK * SAMPLE_BLOCK]
-                } else {
-                    Vec::new()
-                },
-            });
         }
         Ok(Self {
             sup,
@@ -505,6 +503,215 @@ impl MultiDamage {
     }
 }
 
+/// Per location: the range and the total variation of the counted stress (see
+/// [`StressEnvelopes`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Envelope {
+    /// Lowest counted stress [signal unit] (+inf without samples).
+    pub min: f64,
+    /// Highest counted stress [signal unit] (−inf without samples).
+    pub max: f64,
+    /// Total variation `Σ_t |s(t+1) − s(t)|` of the counted stress [signal unit]; NaN when
+    /// a counted stress was not finite.
+    pub variation: f64,
+}
+
+impl Envelope {
+    const EMPTY: Envelope = Envelope {
+        min: f64::INFINITY,
+        max: f64::NEG_INFINITY,
+        variation: 0.0,
+    };
+
+    /// `max − min` [signal unit] (0 without samples).
+    pub fn range(&self) -> f64 {
+        if self.max >= self.min {
+            self.max - self.min
+        } else {
+            0.0
+        }
+    }
+}
+
+/// One location's running envelope.
+#[derive(Debug, Clone, Copy)]
+struct EnvelopeState {
+    env: Envelope,
+    /// The last stress of the previous window (NaN before the first sample).
+    last: f64,
+}
+
+impl EnvelopeState {
+    const NEW: EnvelopeState = EnvelopeState {
+        env: Envelope::EMPTY,
+        last: f64::NAN,
+    };
+
+    /// Adds the stresses `s` (the next samples of the location), with the instruction set
+    /// `isa` (the variation's lanes are fixed, so its rounding is the same on every one).
+    fn push(&mut self, s: &[f64], isa: Isa) {
+        match isa {
+            Isa::Base => self.push_lanes(s),
+            // SAFETY: `Isa::detect` chose the variant because the CPU has the feature.
+            #[cfg(target_arch = "x86_64")]
+            Isa::Avx2 => unsafe { self.push_avx2(s) },
+            // SAFETY: as above.
+            #[cfg(target_arch = "x86_64")]
+            Isa::Avx512 => unsafe { self.push_avx512(s) },
+        }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn push_avx2(&mut self, s: &[f64]) {
+        self.push_lanes(s)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f")]
+    fn push_avx512(&mut self, s: &[f64]) {
+        self.push_lanes(s)
+    }
+
+    /// One pass: the absolute differences of consecutive samples summed in eight lanes
+    /// (merged in lane order), minimum and maximum by compare-and-select. A non-finite
+    /// stress leaves the variation infinite or NaN (a difference with ±inf or NaN), which
+    /// [`crate::screen::damage_bound`] takes as "no bound".
+    #[inline(always)]
+    fn push_lanes(&mut self, s: &[f64]) {
+        const L: usize = 8;
+        let (Some(&first), Some(&last)) = (s.first(), s.last()) else {
+            return;
+        };
+        let mut tv = [0.0f64; L];
+        let mut lo = [self.env.min; L];
+        let mut hi = [self.env.max; L];
+        let (now, before) = (&s[1..], &s[..s.len() - 1]);
+        let whole = now.len() - now.len() % L;
+        for (a, b) in now.chunks_exact(L).zip(before.chunks_exact(L)) {
+            for l in 0..L {
+                tv[l] += (a[l] - b[l]).abs();
+                lo[l] = if a[l] < lo[l] { a[l] } else { lo[l] };
+                hi[l] = if a[l] > hi[l] { a[l] } else { hi[l] };
+            }
+        }
+        let mut v = if self.last.is_nan() {
+            0.0
+        } else {
+            (first - self.last).abs()
+        };
+        let (mut min, mut max) = (first.min(self.env.min), first.max(self.env.max));
+        for l in 0..L {
+            v += tv[l];
+            min = min.min(lo[l]);
+            max = max.max(hi[l]);
+        }
+        for (a, b) in now[whole..].iter().zip(&before[whole..]) {
+            v += (a - b).abs();
+            min = min.min(*a);
+            max = max.max(*a);
+        }
+        self.env.variation += v;
+        if !first.is_finite() {
+            self.env.variation = f64::NAN;
+        }
+        self.env.min = min;
+        self.env.max = max;
+        self.last = last;
+    }
+}
+
+/// Streaming envelopes (range and total variation, [`Envelope`]) of the counted stress at
+/// many locations: the stresses of [`MultiDamage`] (the same kernels, the same values),
+/// without rainflow counting. About a third of the cost of counting the same locations; used
+/// to bound each location's damage before counting it ([`crate::screen`]).
+#[derive(Debug, Clone)]
+pub struct StressEnvelopes {
+    sup: Superposition,
+    blocks: Vec<Block>,
+    states: Vec<[EnvelopeState; LOCATION_BLOCK]>,
+    shifted: Vec<f64>,
+    samples: u64,
+    parallel: bool,
+    isa: Isa,
+}
+
+impl StressEnvelopes {
+    /// Envelopes of `sup`'s locations.
+    pub fn new(sup: Superposition) -> Self {
+        let blocks = Block::all(&sup);
+        let states = vec![[EnvelopeState::NEW; LOCATION_BLOCK]; blocks.len()];
+        Self {
+            sup,
+            blocks,
+            states,
+            shifted: Vec::new(),
+            samples: 0,
+            parallel: false,
+            isa: Isa::detect(),
+        }
+    }
+
+    /// Runs the location blocks on the rayon pool (the results do not depend on it).
+    pub fn set_parallel(&mut self, parallel: bool) {
+        self.parallel = parallel;
+    }
+
+    /// Adds the next chunk (as [`MultiDamage::push_chunk`], with its checks and errors).
+    pub fn push_chunk(&mut self, loads: &[&[f64]]) -> Result<(), SuperposeError> {
+        let n = self.sup.check_loads(loads)?;
+        for (channel, col) in loads.iter().enumerate() {
+            if let Some(i) = col.iter().position(|x| !x.is_finite()) {
+                return Err(SuperposeError::Load {
+                    channel,
+                    sample: self.samples + i as u64,
+                    value: col[i],
+                });
+            }
+        }
+        self.shifted.clear();
+        for (col, &o) in loads.iter().zip(&self.sup.offsets) {
+            self.shifted.extend(col.iter().map(|&f| f + o));
+        }
+        let sup = &self.sup;
+        let shifted = &self.shifted[..];
+        let isa = self.isa;
+        let run = |b: &mut Block, st: &mut [EnvelopeState; LOCATION_BLOCK]| {
+            let mut t0 = 0;
+            while t0 < n {
+                let m = SAMPLE_BLOCK.min(n - t0);
+                b.counted_rows(sup, Window { shifted, n, t0, m }, isa);
+                for (r, st) in st.iter_mut().enumerate().take(b.rows) {
+                    st.push(&b.sigma[r * SAMPLE_BLOCK..r * SAMPLE_BLOCK + m], isa);
+                }
+                t0 += m;
+            }
+        };
+        if self.parallel && n * sup.locations >= PARALLEL_MIN && self.blocks.len() > 1 {
+            self.blocks
+                .par_iter_mut()
+                .zip(self.states.par_iter_mut())
+                .with_min_len(4)
+                .for_each(|(b, st)| run(b, st));
+        } else {
+            for (b, st) in self.blocks.iter_mut().zip(&mut self.states) {
+                run(b, st);
+            }
+        }
+        self.samples += n as u64;
+        Ok(())
+    }
+
+    /// The envelope of each location, in location order.
+    pub fn finish(self) -> Vec<Envelope> {
+        self.blocks
+            .iter()
+            .zip(&self.states)
+            .flat_map(|(b, st)| st[..b.rows].iter().map(|s| s.env))
+            .collect()
+    }
+}
+
 /// Tasks per rayon thread in a parallel chunk.
 const TASKS_PER_THREAD: usize = 4;
 
@@ -536,6 +743,85 @@ impl RowStats {
 }
 
 impl Block {
+    /// The blocks of `sup`'s locations, with their coefficients and buffers and no
+    /// stations yet.
+    fn all(sup: &Superposition) -> Vec<Block> {
+        let m = sup.locations;
+        let ch = sup.channels;
+        let mut blocks = Vec::with_capacity(m.div_ceil(LOCATION_BLOCK));
+        for first in (0..m).step_by(LOCATION_BLOCK) {
+            let rows = LOCATION_BLOCK.min(m - first);
+            let mut ct = vec![[0.0; LOCATION_BLOCK]; ch];
+            let mut dt = match sup.shear {
+                Some(_) => vec![[0.0; LOCATION_BLOCK]; ch],
+                None => Vec::new(),
+            };
+            let mut plain = 0u8;
+            let mut all_principal = sup.shear.is_some();
+            for k in first..first + rows {
+                let comb = sup.combination_of(k);
+                if comb == Combination::Normal {
+                    plain |= 1 << (k - first);
+                }
+                all_principal &= comb == Combination::AbsMaxPrincipal;
+                for (j, c) in ct.iter_mut().enumerate() {
+                    c[k - first] = sup.normal[k * ch + j];
+                }
+                if let Some(shear) = &sup.shear {
+                    for (j, d) in dt.iter_mut().enumerate() {
+                        d[k - first] = shear[k * ch + j];
+                    }
+                }
+            }
+            blocks.push(Block {
+                first,
+                rows,
+                stations: Vec::new(),
+                ct,
+                dt,
+                // (without shear every row is plain)
+                combines: plain.count_ones() < rows as u32,
+                plain,
+                all_principal,
+                sigma: vec![0.0; LOCATION_BLOCK * SAMPLE_BLOCK],
+                tau: if sup.shear.is_some() {
+                    vec![0.0; LOCATION_BLOCK * SAMPLE_BLOCK]
+                } else {
+                    Vec::new()
+                },
+            });
+        }
+        blocks
+    }
+
+    /// The counted stress of the block's rows for the window's samples into `sigma` (row r
+    /// at `r · SAMPLE_BLOCK`), by the kernels and in the order of operations of
+    /// [`Block::push`]: the same values.
+    fn counted_rows(&mut self, sup: &Superposition, win: Window<'_>, isa: Isa) {
+        if self.all_principal
+            && principal_rows(isa, &self.ct, &self.dt, win, &mut self.sigma).is_some()
+        {
+            return;
+        }
+        stress_rows(isa, &self.ct, win, &mut self.sigma, 0);
+        if self.combines {
+            stress_rows(isa, &self.dt, win, &mut self.tau, 0);
+            for r in 0..self.rows {
+                let comb = sup.combination_of(self.first + r);
+                if comb != Combination::Normal {
+                    let row = r * SAMPLE_BLOCK..r * SAMPLE_BLOCK + win.m;
+                    combine_beam_in_place(
+                        isa,
+                        comb,
+                        &mut self.sigma[row.clone()],
+                        &self.tau[row],
+                        (f64::INFINITY, f64::NEG_INFINITY),
+                    );
+                }
+            }
+        }
+    }
+
     /// The chunk for this block's locations: stresses sample block by sample block, each
     /// handed to the locations' counters.
     fn push(
@@ -546,7 +832,7 @@ impl Block {
         isa: Isa,
         work: &mut Workspace,
     ) -> Result<(), SuperposeError> {
-        let rows = self.stations.len();
+        let rows = self.rows;
         let mut t0 = 0;
         while t0 < n {
             let m = SAMPLE_BLOCK.min(n - t0);

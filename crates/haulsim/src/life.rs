@@ -175,12 +175,30 @@ pub struct LifeAccumulator {
     kernel: Option<MultiDamage>,
     /// The critical-plane assessment instead of the kernel, until [`RecordSink::finish`].
     critical: Option<CriticalPlanes>,
+    /// The held loads of a screened assessment ([`LifeAccumulator::for_weakest`]), until
+    /// [`RecordSink::finish`].
+    screen: Option<Screen>,
     /// Per location, after [`RecordSink::finish`].
     results: Vec<LocationDamage>,
+    /// After a screened assessment: which locations were counted.
+    counted: Option<Vec<bool>>,
     /// Column of each table channel in the history's schema.
     index: Vec<usize>,
     samples: u64,
 }
+
+/// The superposition, accumulators and held loads of a screened assessment.
+struct Screen {
+    sup: Superposition,
+    accumulators: Vec<DamageAccumulator>,
+    options: RainflowOptions,
+    /// One column per table channel.
+    held: Vec<Vec<f64>>,
+}
+
+/// Most load values ([`LifeAccumulator::for_weakest`] holds `samples × channels` of them)
+/// for which the screened assessment is used: 64 MB.
+pub const MAX_HELD_LOAD_VALUES: usize = 1 << 23;
 
 impl LifeAccumulator {
     /// An accumulator for `table` with the fatigue settings of `scn`; `static_loads` gives
@@ -189,6 +207,34 @@ impl LifeAccumulator {
         table: LocationTable,
         scn: &Scenario,
         static_loads: &StaticLoads,
+    ) -> Result<LifeAccumulator> {
+        Self::build(table, scn, static_loads, None)
+    }
+
+    /// An accumulator that needs only the weakest location: with `samples` load samples to
+    /// come and a table of many locations, it holds the loads (at most
+    /// [`MAX_HELD_LOAD_VALUES`]) and counts only the locations that an exact damage bound
+    /// cannot exclude ([`fatigue::screen`]); [`LifeAccumulator::lives`] then lists those
+    /// locations, whose results are bit for bit those of [`LifeAccumulator::new`], and
+    /// every location left out has a longer life than the shortest listed. Otherwise (a
+    /// short table, too many samples, a mean-stress correction, the critical-plane
+    /// assessment) the same as [`LifeAccumulator::new`].
+    pub fn for_weakest(
+        table: LocationTable,
+        scn: &Scenario,
+        static_loads: &StaticLoads,
+        samples: usize,
+    ) -> Result<LifeAccumulator> {
+        let fits = table.locations.len() > 4 * fatigue::screen::FIRST_COUNT
+            && samples.saturating_mul(table.channels.len()) <= MAX_HELD_LOAD_VALUES;
+        Self::build(table, scn, static_loads, fits.then_some(samples))
+    }
+
+    fn build(
+        table: LocationTable,
+        scn: &Scenario,
+        static_loads: &StaticLoads,
+        screen_samples: Option<usize>,
     ) -> Result<LifeAccumulator> {
         let fat = &scn.fatigue;
         let curve = fat.sn.curve().map_err(|e| scn.fatigue_error(e))?;
@@ -252,7 +298,9 @@ impl LifeAccumulator {
                 offsets,
                 kernel: None,
                 critical: Some(critical),
+                screen: None,
                 results: Vec::new(),
+                counted: None,
                 index: Vec::new(),
                 samples: 0,
             });
@@ -287,6 +335,29 @@ impl LifeAccumulator {
                 .collect::<std::result::Result<Vec<_>, _>>()
                 .map_err(|e| scn.fatigue_error(e))?
         };
+        if let Some(samples) = screen_samples
+            && accumulators.iter().all(fatigue::screen::bound_applies)
+        {
+            let held = (0..table.channels.len())
+                .map(|_| Vec::with_capacity(samples))
+                .collect();
+            return Ok(LifeAccumulator {
+                table,
+                offsets,
+                kernel: None,
+                critical: None,
+                screen: Some(Screen {
+                    sup,
+                    accumulators,
+                    options: opts,
+                    held,
+                }),
+                results: Vec::new(),
+                counted: None,
+                index: Vec::new(),
+                samples: 0,
+            });
+        }
         let mut kernel = MultiDamage::new(sup, accumulators, opts)
             .map_err(|e| Error::internal_from("fatigue kernel", e))?;
         kernel.set_parallel(true);
@@ -295,10 +366,22 @@ impl LifeAccumulator {
             offsets,
             kernel: Some(kernel),
             critical: None,
+            screen: None,
             results: Vec::new(),
+            counted: None,
             index: Vec::new(),
             samples: 0,
         })
+    }
+
+    /// After [`RecordSink::finish`]: how many locations were counted (all of them unless
+    /// screened).
+    pub fn counted(&self) -> usize {
+        self.counted
+            .as_ref()
+            .map_or(self.table.locations.len(), |c| {
+                c.iter().filter(|&&c| c).count()
+            })
     }
 
     /// The table.
@@ -307,13 +390,15 @@ impl LifeAccumulator {
     }
 
     /// The lives after [`RecordSink::finish`]; `distance_m` is the distance the loads were
-    /// accumulated over [m].
+    /// accumulated over [m]. After a screened assessment ([`LifeAccumulator::for_weakest`])
+    /// only the counted locations, in table order.
     pub fn lives(&self, distance_m: f64) -> Vec<LocationLife> {
         let km = distance_m / 1e3;
         self.table
             .locations
             .iter()
             .enumerate()
+            .filter(|(i, _)| self.counted.as_ref().is_none_or(|c| c[*i]))
             .map(|(i, loc)| {
                 let st = self.results.get(i).copied().unwrap_or_default();
                 let r = st.damage;
@@ -367,6 +452,11 @@ impl RecordSink for LifeAccumulator {
         if let Some(c) = self.critical.as_mut() {
             c.push(&cols)?;
         }
+        if let Some(s) = self.screen.as_mut() {
+            for (h, c) in s.held.iter_mut().zip(&cols) {
+                h.extend_from_slice(c);
+            }
+        }
         Ok(())
     }
 
@@ -376,6 +466,18 @@ impl RecordSink for LifeAccumulator {
         }
         if let Some(c) = self.critical.take() {
             self.results = c.finish();
+        }
+        if let Some(s) = self.screen.take() {
+            let cols: Vec<&[f64]> = s.held.iter().map(|c| &c[..]).collect();
+            let screened =
+                fatigue::screen::most_damaged(&s.sup, &s.accumulators, s.options, &cols, true)
+                    .map_err(|e| Error::internal_from("fatigue kernel", e))?;
+            self.counted = Some(screened.results.iter().map(Option::is_some).collect());
+            self.results = screened
+                .results
+                .into_iter()
+                .map(Option::unwrap_or_default)
+                .collect();
         }
         Ok(())
     }

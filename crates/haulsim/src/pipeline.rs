@@ -707,7 +707,8 @@ impl Pipeline {
         let s = &self.scenario;
         let road = self.road()?;
         let table = self.location_table()?;
-        let mut life = LifeAccumulator::new(table, s, &self.statics)?;
+        // Only the weakest location is reported: the screened assessment.
+        let mut life = LifeAccumulator::for_weakest(table, s, &self.statics, self.samples())?;
         let pass = simulate_pass(
             s,
             &self.model,

@@ -43,6 +43,44 @@ fn regress_default_frame_weakest_region_h004_h012() {
     }
 }
 
+/// A study job reports only the weakest location and finds it by screening (an exact damage
+/// bound per location, then counting only the locations the bound cannot exclude): its row
+/// names the same location with the same damage, bit for bit, as the full `run` that counts
+/// all 3716 points, for two boss heights and both torsion models; and the screening left
+/// most points out (it would pass vacuously otherwise).
+#[test]
+fn val_study_screening_finds_the_weakest_location_of_the_full_run() {
+    for (h, torsion) in [(0.04, "vlasov"), (0.12, "saint-venant")] {
+        let scn = scenario(&format!(
+            "[road]\nlength = 300.0\nseed = 11\n[road.bosses]\nheight = {h}\n[fatigue]\nstructure = \"frame\"\n[frame]\ntorsion = \"{torsion}\""
+        ));
+        let p = Pipeline::new(scn.clone()).unwrap();
+        let r = p.run(RunSinks::default(), &NoProgress).unwrap();
+        let w = r.damage.weakest().unwrap();
+        let row = p.study_pass(0, 0, "test").unwrap();
+        assert_eq!(row.weakest_location, w.location, "H = {h}");
+        assert_eq!(row.weakest_region, w.region);
+        assert_eq!(row.weakest_damage.to_bits(), w.damage.to_bits(), "H = {h}");
+        assert_eq!(row.weakest_life_km.to_bits(), w.life_km.to_bits());
+        let table = p.location_table().unwrap();
+        let mut life =
+            haulsim::LifeAccumulator::for_weakest(table, &scn, p.static_loads(), p.samples())
+                .unwrap();
+        p.simulate(
+            haulsim::WheelInput::ScenarioRoad,
+            &mut [&mut life],
+            &NoProgress,
+        )
+        .unwrap();
+        assert!(
+            life.counted() < r.damage.lives.len() / 10,
+            "H = {h}: {} of {} counted",
+            life.counted(),
+            r.damage.lives.len()
+        );
+    }
+}
+
 const PINS: [(f64, &str, &str, f64); 2] = [
     (
         0.04,

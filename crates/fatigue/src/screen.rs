@@ -1,0 +1,467 @@
+//! The most damaged of many locations without counting every one of them.
+//!
+//! A study or an optimisation often needs only the weakest location of a structure, and most
+//! of a frame's thousands of recovery points are far from it. This module bounds each
+//! location's damage from above by a cheap pass over its stress, then counts only the
+//! locations whose bound can reach the largest damage found. The result is exact: the
+//! counted locations get bit for bit the results of [`MultiDamage`], and every location left
+//! out is proved less damaged than the most damaged one.
+//!
+//! **The bound.** Let `s` be a location's counted stress, `R = max s − min s` its range and
+//! `V = Σ_t |s(t+1) − s(t)|` its total variation ([`Envelope`]). Every rainflow cycle has a
+//! range `r ≤ R`. The counted reversals are a subsequence of the samples (the hysteresis gate
+//! only drops some), so their variation `V_rev ≤ V`. A full cycle closed by the three- or
+//! four-point rule takes two excursions of its range `r` out of the reversal sequence (the
+//! ranges on each side are not smaller, so `|a−b| + |b−c| + |c−d|` becomes `|a−d|`, which is
+//! `2r` less), and the residue's half cycles are what is left, so
+//!
+//! ```text
+//! Σ_full 2 r + Σ_half r = V_rev ≤ V.
+//! ```
+//!
+//! When the damage of one full cycle `d(r) = 1 / N(r)` grows at least linearly, i.e. `d(r)/r`
+//! does not decrease (no mean-stress correction and every S-N slope `≥ 1`; an endurance limit
+//! or cut-off only sets `d` to zero below a stress), then for cycles of count `n_i`
+//!
+//! ```text
+//! D = Σ n_i d(r_i) ≤ (d(R) / R) Σ n_i r_i ≤ (d(R) / R) · V / 2
+//! ```
+//!
+//! for half-cycle or discarded residues. The repeated residue closes the residue twice over
+//! into full cycles: its variation is at most `2 V_res + R` and each closed cycle takes `2r`
+//! of it, so there `D ≤ (d(R) / R) (V + R)`. Where the bound does not apply (a mean-stress
+//! correction, a slope below 1) it is infinite and the location is counted.
+//!
+//! A location is left out only when its bound times `1 +` [`BOUND_MARGIN`] is below the
+//! largest damage counted; the margin covers the rounding of `V` (a sum of up to 10^9 terms
+//! has a relative error far below 1e-6) and of the damage sum.
+
+use crate::cycle::Cycle;
+use crate::damage::DamageAccumulator;
+use crate::meanstress::MeanStressCorrection;
+use crate::rainflow::RainflowOptions;
+use crate::residue::ResidueRule;
+use crate::superpose::{
+    Envelope, LocationDamage, MultiDamage, StressEnvelopes, SuperposeError, Superposition,
+};
+
+/// Relative margin of a bound before it may exclude a location [-].
+pub const BOUND_MARGIN: f64 = 1e-6;
+
+/// Locations counted first (those with the largest bounds), to find a damage to compare the
+/// other bounds with.
+pub const FIRST_COUNT: usize = 16;
+
+/// Samples per chunk handed to the kernels.
+const CHUNK: usize = 1 << 16;
+
+/// Whether the linear-growth bound applies to a damage accumulator: no mean-stress
+/// correction and every slope of its S-N curve at least 1.
+pub fn bound_applies(acc: &DamageAccumulator) -> bool {
+    let c = acc.curve();
+    *acc.correction() == MeanStressCorrection::None
+        && c.slope >= 1.0
+        && c.slope_below_knee().is_none_or(|k2| k2 >= 1.0)
+}
+
+/// Upper bound of the Miner damage a location with the stress envelope `env` can reach
+/// under `acc` and the residue rule `residue` (see the [module docs](self)) [-]; infinite
+/// where the bound does not apply or the envelope is not finite.
+pub fn damage_bound(acc: &DamageAccumulator, residue: ResidueRule, env: &Envelope) -> f64 {
+    if !bound_applies(acc) || !env.variation.is_finite() {
+        return f64::INFINITY;
+    }
+    let r = env.range();
+    if !r.is_finite() {
+        return f64::INFINITY;
+    }
+    if r == 0.0 || env.variation == 0.0 {
+        return 0.0;
+    }
+    let per_range = acc.damage_of(&Cycle::between(0, 0.0, 1, r, 1.0, false)) / r;
+    let sum_nr = match residue {
+        ResidueRule::HalfCycles | ResidueRule::Discard => 0.5 * env.variation,
+        ResidueRule::Repeated => env.variation + r,
+    };
+    let b = per_range * sum_nr;
+    if b.is_nan() { f64::INFINITY } else { b }
+}
+
+/// The outcome of [`most_damaged`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Screening {
+    /// Per location: its result (those of [`MultiDamage`], bit for bit), or `None` where the
+    /// bound proved it less damaged than the most damaged location.
+    pub results: Vec<Option<LocationDamage>>,
+    /// Per location: the damage bound [-] (never NaN: infinite where none applies).
+    pub bounds: Vec<f64>,
+    /// Per location: the stress envelope the bound came from.
+    pub envelopes: Vec<Envelope>,
+}
+
+impl Screening {
+    /// Number of locations counted.
+    pub fn counted(&self) -> usize {
+        self.results.iter().filter(|r| r.is_some()).count()
+    }
+
+    /// The counted location with the largest damage (the first in location order on a
+    /// tie), with its result.
+    pub fn most_damaged(&self) -> Option<(usize, &LocationDamage)> {
+        let mut best: Option<(usize, &LocationDamage)> = None;
+        for (k, r) in self.results.iter().enumerate() {
+            if let Some(r) = r
+                && best.is_none_or(|(_, b)| r.damage.damage > b.damage.damage)
+            {
+                best = Some((k, r));
+            }
+        }
+        best
+    }
+}
+
+/// Counts the locations `rows` of `sup` over the whole of `loads` with [`MultiDamage`].
+fn count_rows(
+    sup: &Superposition,
+    damage: &[DamageAccumulator],
+    options: RainflowOptions,
+    loads: &[&[f64]],
+    rows: &[usize],
+    parallel: bool,
+) -> Result<Vec<LocationDamage>, SuperposeError> {
+    if rows.is_empty() {
+        return Ok(Vec::new());
+    }
+    let sub = sup.select(rows)?;
+    let accs: Vec<DamageAccumulator> = if damage.len() == 1 {
+        damage.to_vec()
+    } else {
+        rows.iter()
+            .map(|&k| {
+                damage.get(k).cloned().ok_or(SuperposeError::Shape {
+                    what: "damage".into(),
+                    expected: sup.locations(),
+                    found: damage.len(),
+                })
+            })
+            .collect::<Result<_, _>>()?
+    };
+    let mut md = MultiDamage::new(sub, accs, options)?;
+    md.set_parallel(parallel);
+    for_chunks(loads, |c| md.push_chunk(c))?;
+    Ok(md.finish())
+}
+
+/// Calls `f` with consecutive chunks of at most [`CHUNK`] samples of every channel.
+fn for_chunks(
+    loads: &[&[f64]],
+    mut f: impl FnMut(&[&[f64]]) -> Result<(), SuperposeError>,
+) -> Result<(), SuperposeError> {
+    let n = loads.first().map_or(0, |c| c.len());
+    let mut t0 = 0;
+    while t0 < n {
+        let t1 = (t0 + CHUNK).min(n);
+        let cols: Vec<&[f64]> = loads.iter().map(|c| c.get(t0..t1).unwrap_or(&[])).collect();
+        f(&cols)?;
+        t0 = t1;
+    }
+    Ok(())
+}
+
+/// The most damaged locations of `sup` under the held `loads` (`loads[j]` channel j's whole
+/// signal), with `damage` one accumulator per location or one for all: the envelope of
+/// every location ([`StressEnvelopes`]), its [`damage_bound`], then [`MultiDamage`] on the
+/// [`FIRST_COUNT`] largest bounds and on every other location whose bound can reach the
+/// largest damage they gave (see the [module docs](self)).
+pub fn most_damaged(
+    sup: &Superposition,
+    damage: &[DamageAccumulator],
+    options: RainflowOptions,
+    loads: &[&[f64]],
+    parallel: bool,
+) -> Result<Screening, SuperposeError> {
+    let m = sup.locations();
+    if damage.len() != 1 && damage.len() != m {
+        return Err(SuperposeError::Shape {
+            what: "damage".into(),
+            expected: m,
+            found: damage.len(),
+        });
+    }
+    let mut env = StressEnvelopes::new(sup.clone());
+    env.set_parallel(parallel);
+    for_chunks(loads, |c| env.push_chunk(c))?;
+    let envelopes = env.finish();
+    let bounds: Vec<f64> = envelopes
+        .iter()
+        .enumerate()
+        .map(|(k, e)| {
+            let acc = damage.get(k).or(damage.first());
+            acc.map_or(f64::INFINITY, |a| damage_bound(a, options.residue, e))
+        })
+        .collect();
+    let mut order: Vec<usize> = (0..m).collect();
+    order.sort_by(|&a, &b| bounds[b].total_cmp(&bounds[a]).then(a.cmp(&b)));
+    let mut results: Vec<Option<LocationDamage>> = vec![None; m];
+    let first: Vec<usize> = order.iter().copied().take(FIRST_COUNT).collect();
+    let mut best = f64::NEG_INFINITY;
+    for (&k, r) in first
+        .iter()
+        .zip(count_rows(sup, damage, options, loads, &first, parallel)?)
+    {
+        best = best.max(r.damage.damage);
+        results[k] = Some(r);
+    }
+    let rest: Vec<usize> = order
+        .iter()
+        .copied()
+        .skip(FIRST_COUNT)
+        .filter(|&k| bounds[k] * (1.0 + BOUND_MARGIN) >= best)
+        .collect();
+    for (&k, r) in rest
+        .iter()
+        .zip(count_rows(sup, damage, options, loads, &rest, parallel)?)
+    {
+        results[k] = Some(r);
+    }
+    Ok(Screening {
+        results,
+        bounds,
+        envelopes,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::multiaxial::Combination;
+    use crate::rainflow::Method;
+    use crate::sn::{BelowKnee, SnCurve, StressMeasure};
+    use proptest::prelude::*;
+    use rand::{RngExt, SeedableRng};
+    use rand_chacha::ChaCha20Rng;
+
+    /// Loads [N]: per channel a random walk, a sine and white noise mixed with random
+    /// weights, so that the locations' stresses range from smooth to rough.
+    fn loads(channels: usize, n: usize, seed: u64) -> Vec<Vec<f64>> {
+        let mut rng = ChaCha20Rng::seed_from_u64(seed);
+        (0..channels)
+            .map(|j| {
+                let (a, b, c) = (
+                    rng.random::<f64>(),
+                    rng.random::<f64>(),
+                    rng.random::<f64>(),
+                );
+                let mut x = 0.0;
+                (0..n)
+                    .map(|t| {
+                        x += 2.0 * rng.random::<f64>() - 1.0;
+                        let w = (t as f64 * 0.01 * (j + 1) as f64).sin();
+                        1e3 * (a * x + 30.0 * b * w + 10.0 * c * (2.0 * rng.random::<f64>() - 1.0))
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// `m` beam points (normal and shear coefficients spread over four decades, so that
+    /// damages spread widely) with the combinations cycling through `combs`.
+    fn superposition(m: usize, ch: usize, seed: u64, combs: &[Combination]) -> Superposition {
+        let mut rng = ChaCha20Rng::seed_from_u64(seed);
+        let mut coef = |_: usize| {
+            let scale = 10f64.powf(-4.0 * rng.random::<f64>());
+            scale * 400.0 * (2.0 * rng.random::<f64>() - 1.0)
+        };
+        let normal: Vec<f64> = (0..m * ch).map(&mut coef).collect();
+        let shear: Vec<f64> = (0..m * ch).map(&mut coef).collect();
+        let comb = (0..m).map(|k| combs[k % combs.len()]).collect();
+        Superposition::new(ch, normal, vec![500.0; ch])
+            .unwrap()
+            .with_shear(shear, comb)
+            .unwrap()
+    }
+
+    fn curve(variant: usize, slope: f64) -> DamageAccumulator {
+        let below = [
+            BelowKnee::Elementary,
+            BelowKnee::Original,
+            BelowKnee::Haibach,
+            BelowKnee::Slope(slope + 2.0),
+        ][variant % 4];
+        let mut sn = SnCurve::new(StressMeasure::Range, 40e6, 5e6, slope, below).unwrap();
+        if variant >= 4 {
+            sn = sn.with_cutoff(20e6).unwrap();
+        }
+        DamageAccumulator::new(sn, MeanStressCorrection::None).unwrap()
+    }
+
+    fn full(
+        sup: &Superposition,
+        damage: &[DamageAccumulator],
+        options: RainflowOptions,
+        loads: &[&[f64]],
+    ) -> Vec<LocationDamage> {
+        let mut md = MultiDamage::new(sup.clone(), damage.to_vec(), options).unwrap();
+        md.push_chunk(loads).unwrap();
+        md.finish()
+    }
+
+    const ALL: [Combination; 3] = [
+        Combination::AbsMaxPrincipal,
+        Combination::Normal,
+        Combination::SignedVonMises,
+    ];
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(48))]
+
+        /// The bound is never below the counted damage, for every residue rule, method,
+        /// gate, S-N variant (cut-off, Miner original, Haibach, a second slope) and
+        /// combination: damage <= bound (1 + 1e-12), the 1e-12 the damage sum's rounding.
+        #[test]
+        fn val_damage_bound_is_an_upper_bound(
+            seed in 0u64..1000,
+            variant in 0usize..8,
+            slope in 1.0..7.0f64,
+            residue in 0usize..3,
+            four in any::<bool>(),
+            gate in prop_oneof![Just(0.0), 0.0..5e6f64],
+        ) {
+            let n = 3000;
+            let ld = loads(3, n, seed);
+            let cols: Vec<&[f64]> = ld.iter().map(|c| &c[..]).collect();
+            let sup = superposition(24, 3, seed + 1, &ALL);
+            let acc = curve(variant, slope);
+            let opts = RainflowOptions {
+                method: if four { Method::FourPoint } else { Method::ThreePoint },
+                residue: [ResidueRule::HalfCycles, ResidueRule::Repeated, ResidueRule::Discard][residue],
+                hysteresis: gate,
+            };
+            let got = full(&sup, std::slice::from_ref(&acc), opts, &cols);
+            let mut env = StressEnvelopes::new(sup.clone());
+            env.push_chunk(&cols).unwrap();
+            for (k, (r, e)) in got.iter().zip(env.finish()).enumerate() {
+                prop_assert_eq!(e.min, r.min);
+                prop_assert_eq!(e.max, r.max);
+                let b = damage_bound(&acc, opts.residue, &e);
+                prop_assert!(r.damage.damage <= b * (1.0 + 1e-12),
+                    "location {k}: damage {} above the bound {b}", r.damage.damage);
+            }
+        }
+    }
+
+    /// The screened results against counting every location: the counted ones bit for bit,
+    /// the most damaged one among them, every left-out one truly below it; and some are
+    /// left out (the test would pass vacuously otherwise). On several thread settings and
+    /// with per-location curves.
+    #[test]
+    fn val_most_damaged_equals_counting_every_location() {
+        let n = 20_000;
+        for seed in 0..4u64 {
+            let ld = loads(4, n, 100 + seed);
+            let cols: Vec<&[f64]> = ld.iter().map(|c| &c[..]).collect();
+            let combs: &[Combination] = if seed % 2 == 0 {
+                &[Combination::AbsMaxPrincipal]
+            } else {
+                &ALL
+            };
+            let sup = superposition(203, 4, seed, combs);
+            let accs: Vec<DamageAccumulator> = (0..203)
+                .map(|k| curve(k % 8, 3.0 + (k % 3) as f64))
+                .collect();
+            let opts = RainflowOptions {
+                hysteresis: 1e5,
+                ..RainflowOptions::default()
+            };
+            let all = full(&sup, &accs, opts, &cols);
+            let best = all.iter().map(|r| r.damage.damage).fold(0.0, f64::max);
+            assert!(best > 0.0);
+            for parallel in [false, true] {
+                let s = most_damaged(&sup, &accs, opts, &cols, parallel).unwrap();
+                let (k, r) = s.most_damaged().unwrap();
+                assert_eq!(r.damage.damage, best, "seed {seed}");
+                assert_eq!(*r, all[k]);
+                for (j, (got, want)) in s.results.iter().zip(&all).enumerate() {
+                    match got {
+                        Some(g) => assert_eq!(g, want, "location {j}"),
+                        None => assert!(want.damage.damage < best, "location {j}"),
+                    }
+                    assert!(want.damage.damage <= s.bounds[j] * (1.0 + 1e-12));
+                }
+                assert!(
+                    s.counted() < 203,
+                    "seed {seed}: nothing left out ({} counted)",
+                    s.counted()
+                );
+            }
+        }
+    }
+
+    /// A mean-stress correction or a slope below 1 has no bound: every location is counted.
+    #[test]
+    fn without_a_bound_every_location_is_counted() {
+        let ld = loads(2, 4000, 7);
+        let cols: Vec<&[f64]> = ld.iter().map(|c| &c[..]).collect();
+        let sup = superposition(40, 2, 3, &ALL);
+        let sn = SnCurve::new(StressMeasure::Range, 40e6, 5e6, 3.0, BelowKnee::Elementary).unwrap();
+        let goodman = DamageAccumulator::new(
+            sn,
+            MeanStressCorrection::Goodman {
+                ultimate_strength: 1e9,
+            },
+        )
+        .unwrap();
+        let shallow = DamageAccumulator::new(
+            SnCurve::new(StressMeasure::Range, 40e6, 5e6, 0.8, BelowKnee::Elementary).unwrap(),
+            MeanStressCorrection::None,
+        )
+        .unwrap();
+        for acc in [goodman, shallow] {
+            assert!(!bound_applies(&acc));
+            let s = most_damaged(
+                &sup,
+                std::slice::from_ref(&acc),
+                RainflowOptions::default(),
+                &cols,
+                false,
+            )
+            .unwrap();
+            assert_eq!(s.counted(), 40);
+            assert_eq!(
+                s.results.iter().map(|r| r.unwrap()).collect::<Vec<_>>(),
+                full(&sup, &[acc], RainflowOptions::default(), &cols)
+            );
+        }
+    }
+
+    /// The bound of the simplest case by hand: a triangle wave between 0 and 100 MPa with
+    /// k full cycles has V = 200k MPa and R = 100 MPa, so the bound is k d(100 MPa), the
+    /// damage itself (the bound is tight for equal cycles).
+    #[test]
+    fn bound_is_tight_for_equal_cycles() {
+        let acc = curve(0, 3.0);
+        let k = 50.0;
+        let env = Envelope {
+            min: 0.0,
+            max: 100e6,
+            variation: 2.0 * k * 100e6,
+        };
+        let d1 = acc.damage_of(&Cycle::between(0, 0.0, 1, 100e6, 1.0, false));
+        let b = damage_bound(&acc, ResidueRule::HalfCycles, &env);
+        assert!((b - k * d1).abs() <= 1e-15 * b);
+        let nan = Envelope {
+            variation: f64::NAN,
+            ..env
+        };
+        assert_eq!(
+            damage_bound(&acc, ResidueRule::HalfCycles, &nan),
+            f64::INFINITY
+        );
+        let flat = Envelope {
+            min: 5.0,
+            max: 5.0,
+            variation: 0.0,
+        };
+        assert_eq!(damage_bound(&acc, ResidueRule::Repeated, &flat), 0.0);
+    }
+}
