@@ -27,10 +27,12 @@
 //! D = Σ n_i d(r_i) ≤ (d(R) / R) Σ n_i r_i ≤ (d(R) / R) · V / 2
 //! ```
 //!
-//! for half-cycle or discarded residues. The repeated residue closes the residue twice over
-//! into full cycles: its variation is at most `2 V_res + R` and each closed cycle takes `2r`
-//! of it, so there `D ≤ (d(R) / R) (V + R)`. Where the bound does not apply (a mean-stress
-//! correction, a slope below 1) it is infinite and the location is counted.
+//! for half-cycle or discarded residues. The repeated residue closes the residue (variation
+//! `V_res`) twice over into full cycles: the doubled sequence varies by at most `2 V_res + R`
+//! and each closed cycle takes `2r` of it, so with the full cycles of the pass
+//! (`Σ r ≤ (V_rev − V_res) / 2`) there `Σ n r ≤ V_rev / 2 + V_res / 2 + R / 2 ≤ V + R / 2` and
+//! `D ≤ (d(R) / R) (V + R / 2)`. Where the bound does not apply (a mean-stress correction, a
+//! slope below 1) it is infinite and the location is counted.
 //!
 //! A location is left out only when its bound times `1 +` [`BOUND_MARGIN`] is below the
 //! largest damage counted; the margin covers the rounding of `V` (a sum of up to 10^9 terms
@@ -81,7 +83,7 @@ pub fn damage_bound(acc: &DamageAccumulator, residue: ResidueRule, env: &Envelop
     let per_range = acc.damage_of(&Cycle::between(0, 0.0, 1, r, 1.0, false)) / r;
     let sum_nr = match residue {
         ResidueRule::HalfCycles | ResidueRule::Discard => 0.5 * env.variation,
-        ResidueRule::Repeated => env.variation + r,
+        ResidueRule::Repeated => env.variation + 0.5 * r,
     };
     let b = per_range * sum_nr;
     if b.is_nan() { f64::INFINITY } else { b }
@@ -146,9 +148,17 @@ fn count_rows(
             })
             .collect::<Result<_, _>>()?
     };
-    let mut md = MultiDamage::new(sub, accs, options)?;
+    // A location named by an error is the table's, not the subset's.
+    let table_location = |e: SuperposeError| match e {
+        SuperposeError::Rainflow { location, source } => SuperposeError::Rainflow {
+            location: rows.get(location).copied().unwrap_or(location),
+            source,
+        },
+        other => other,
+    };
+    let mut md = MultiDamage::new(sub, accs, options).map_err(table_location)?;
     md.set_parallel(parallel);
-    for_chunks(loads, |c| md.push_chunk(c))?;
+    for_chunks(loads, |c| md.push_chunk(c).map_err(table_location))?;
     Ok(md.finish())
 }
 
@@ -434,21 +444,39 @@ mod tests {
         }
     }
 
-    /// The bound of the simplest case by hand: a triangle wave between 0 and 100 MPa with
-    /// k full cycles has V = 200k MPa and R = 100 MPa, so the bound is k d(100 MPa), the
-    /// damage itself (the bound is tight for equal cycles).
+    /// The bound is tight when every cycle has the full range: a triangle wave between 0 and
+    /// 100 MPa with k full cycles, counted by the kernel (half-cycle residue, no gate), has
+    /// the damage `V/2 · d(R)/R` to rounding, for any slope; so the factor 1/2 is pinned (a
+    /// smaller one fails here). NaN variation gives no bound, a flat signal a zero one.
     #[test]
-    fn bound_is_tight_for_equal_cycles() {
+    fn val_bound_is_tight_for_equal_cycles() {
+        let k = 50;
+        let wave: Vec<f64> = (0..=2 * k)
+            .map(|i| if i % 2 == 0 { 0.0 } else { 100e6 })
+            .collect();
+        let sup = Superposition::new(1, vec![1.0], vec![0.0]).unwrap();
+        for (variant, slope) in [(0, 1.0), (0, 3.0), (2, 5.0), (5, 4.0)] {
+            let acc = curve(variant, slope);
+            let opts = RainflowOptions::default();
+            let got = full(&sup, std::slice::from_ref(&acc), opts, &[&wave[..]]);
+            let mut env = StressEnvelopes::new(sup.clone());
+            env.push_chunk(&[&wave[..]]).unwrap();
+            let e = env.finish()[0];
+            assert_eq!((e.range(), e.variation), (100e6, 2.0 * k as f64 * 100e6));
+            let b = damage_bound(&acc, ResidueRule::HalfCycles, &e);
+            let d = got[0].damage.damage;
+            assert!(d > 0.0);
+            assert!(
+                (b - d).abs() <= 1e-12 * d,
+                "slope {slope}: bound {b}, damage {d}"
+            );
+        }
         let acc = curve(0, 3.0);
-        let k = 50.0;
         let env = Envelope {
             min: 0.0,
             max: 100e6,
-            variation: 2.0 * k * 100e6,
+            variation: 1e9,
         };
-        let d1 = acc.damage_of(&Cycle::between(0, 0.0, 1, 100e6, 1.0, false));
-        let b = damage_bound(&acc, ResidueRule::HalfCycles, &env);
-        assert!((b - k * d1).abs() <= 1e-15 * b);
         let nan = Envelope {
             variation: f64::NAN,
             ..env
@@ -463,5 +491,48 @@ mod tests {
             variation: 0.0,
         };
         assert_eq!(damage_bound(&acc, ResidueRule::Repeated, &flat), 0.0);
+    }
+
+    /// The most damaged location is not among the [`FIRST_COUNT`] largest bounds: twenty
+    /// locations see a fine zig-zag (±1 MPa at every sample) with one 60 MPa spike, whose
+    /// range and variation make their bounds large though their damage is small; the last
+    /// one sees ten cycles of a sine of 100 MPa range. The second round of counting must find it.
+    #[test]
+    fn val_second_round_finds_a_location_outside_the_largest_bounds() {
+        let n = 20_000;
+        let zig: Vec<f64> = (0..n)
+            .map(|t| {
+                let spike = if t == n / 2 { 60e6 } else { 0.0 };
+                spike + if t % 2 == 0 { 1e6 } else { -1e6 }
+            })
+            .collect();
+        let sine: Vec<f64> = (0..n)
+            .map(|t| 50e6 * (2.0 * std::f64::consts::PI * 10.0 * t as f64 / n as f64).sin())
+            .collect();
+        let mut coef = Vec::new();
+        for k in 0..20 {
+            coef.extend([1.0 + 0.01 * k as f64, 0.0]);
+        }
+        coef.extend([0.0, 1.0]);
+        let sup = Superposition::new(2, coef, vec![0.0, 0.0]).unwrap();
+        let acc = curve(0, 3.0);
+        let opts = RainflowOptions::default();
+        let cols = [&zig[..], &sine[..]];
+        let s = most_damaged(&sup, std::slice::from_ref(&acc), opts, &cols, false).unwrap();
+        let mut sorted = s.bounds.clone();
+        sorted.sort_by(|a, b| b.total_cmp(a));
+        assert!(
+            s.bounds[20] < sorted[FIRST_COUNT - 1],
+            "the sine's bound is among the first"
+        );
+        let (k, r) = s.most_damaged().unwrap();
+        assert_eq!(k, 20);
+        let all = full(&sup, std::slice::from_ref(&acc), opts, &cols);
+        assert_eq!(*r, all[20]);
+        assert!(
+            all.iter()
+                .take(20)
+                .all(|a| a.damage.damage < r.damage.damage)
+        );
     }
 }

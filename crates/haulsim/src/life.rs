@@ -1,6 +1,8 @@
 //! Damage and life at frame locations, computed on the fly from the load chunks: stress by
 //! unit-load superposition, streaming rainflow, mean-stress correction, S-N curve, Miner
-//! damage, life in km. No time history is stored.
+//! damage, life in km. No time history is stored, except by the screened assessment of the
+//! weakest location ([`LifeAccumulator::for_weakest`]), which holds at most
+//! [`MAX_HELD_LOAD_VALUES`] load values and counts every location, streaming, beyond that.
 
 use serde::Serialize;
 
@@ -194,6 +196,31 @@ struct Screen {
     options: RainflowOptions,
     /// One column per table channel.
     held: Vec<Vec<f64>>,
+    /// Most values held ([`MAX_HELD_LOAD_VALUES`]).
+    limit: usize,
+}
+
+impl Screen {
+    /// The streaming kernel over every location, with the held loads pushed into it.
+    fn into_kernel(self) -> Result<MultiDamage> {
+        let kernel_err = |e| Error::internal_from("fatigue kernel", e);
+        let mut kernel =
+            MultiDamage::new(self.sup, self.accumulators, self.options).map_err(kernel_err)?;
+        kernel.set_parallel(true);
+        let n = self.held.first().map_or(0, Vec::len);
+        let mut t0 = 0;
+        while t0 < n {
+            let t1 = (t0 + (1 << 16)).min(n);
+            let cols: Vec<&[f64]> = self
+                .held
+                .iter()
+                .map(|c| c.get(t0..t1).unwrap_or(&[]))
+                .collect();
+            kernel.push_chunk(&cols).map_err(kernel_err)?;
+            t0 = t1;
+        }
+        Ok(kernel)
+    }
 }
 
 /// Most load values ([`LifeAccumulator::for_weakest`] holds `samples × channels` of them)
@@ -351,6 +378,7 @@ impl LifeAccumulator {
                     accumulators,
                     options: opts,
                     held,
+                    limit: MAX_HELD_LOAD_VALUES,
                 }),
                 results: Vec::new(),
                 counted: None,
@@ -372,6 +400,19 @@ impl LifeAccumulator {
             index: Vec::new(),
             samples: 0,
         })
+    }
+
+    /// Test hook: hold at most `values` load values before counting every location
+    /// (streaming), instead of [`MAX_HELD_LOAD_VALUES`]; `false` when not screening.
+    #[doc(hidden)]
+    pub fn set_held_limit(&mut self, values: usize) -> bool {
+        match self.screen.as_mut() {
+            Some(s) => {
+                s.limit = values;
+                true
+            }
+            None => false,
+        }
     }
 
     /// After [`RecordSink::finish`]: how many locations were counted (all of them unless
@@ -445,17 +486,27 @@ impl RecordSink for LifeAccumulator {
     fn chunk(&mut self, chunk: &Chunk<'_>) -> Result<()> {
         self.samples += chunk.len() as u64;
         let cols: Vec<&[f64]> = self.index.iter().map(|&i| chunk.column(i)).collect();
+        if let Some(s) = self.screen.as_mut() {
+            let held = s.held.first().map_or(0, Vec::len) + chunk.len();
+            if held.saturating_mul(s.held.len()) <= s.limit {
+                for (h, c) in s.held.iter_mut().zip(&cols) {
+                    h.extend_from_slice(c);
+                }
+                return Ok(());
+            }
+            // More samples than there is room for: count every location from here on,
+            // streaming, starting with the held ones (the same results: the kernel does not
+            // depend on the chunking).
+            if let Some(s) = self.screen.take() {
+                self.kernel = Some(s.into_kernel()?);
+            }
+        }
         if let Some(k) = self.kernel.as_mut() {
             k.push_chunk(&cols)
                 .map_err(|e| Error::internal_from("fatigue kernel", e))?;
         }
         if let Some(c) = self.critical.as_mut() {
             c.push(&cols)?;
-        }
-        if let Some(s) = self.screen.as_mut() {
-            for (h, c) in s.held.iter_mut().zip(&cols) {
-                h.extend_from_slice(c);
-            }
         }
         Ok(())
     }

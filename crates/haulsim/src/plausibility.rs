@@ -1379,7 +1379,19 @@ pub fn estimate(p: &crate::Pipeline, stage: Stage) -> Work {
         ),
         Stage::Psd => (2.0 * n, 0.0, road_mem(2.0), "psd"),
         Stage::Run => (2.0 * n, est.total() as f64, road_mem(2.0), "run"),
-        Stage::Study { cases } => (cases as f64 * n, 0.0, in_memory_road(&s.road), "study"),
+        Stage::Study { cases } => {
+            // Each job in flight may hold its location table's loads for the screened
+            // assessment (`LifeAccumulator::for_weakest`; six channels for the built-in
+            // tables), at most MAX_HELD_LOAD_VALUES of them.
+            let jobs = rayon::current_num_threads().min(cases).max(1) as f64;
+            let held = (6.0 * n).min(crate::life::MAX_HELD_LOAD_VALUES as f64) * 8.0;
+            (
+                cases as f64 * n,
+                0.0,
+                in_memory_road(&s.road) + jobs * held,
+                "study",
+            )
+        }
     };
     Work {
         samples,

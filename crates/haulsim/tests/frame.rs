@@ -46,13 +46,19 @@ fn regress_default_frame_weakest_region_h004_h012() {
 /// A study job reports only the weakest location and finds it by screening (an exact damage
 /// bound per location, then counting only the locations the bound cannot exclude): its row
 /// names the same location with the same damage, bit for bit, as the full `run` that counts
-/// all 3716 points, for two boss heights and both torsion models; and the screening left
-/// most points out (it would pass vacuously otherwise).
+/// all 3716 points, for two boss heights, both torsion models and each residue rule (the
+/// repeated one with its own bound, the gate off in one case); the screening left most
+/// points out (it would pass vacuously otherwise). With too little room to hold the loads,
+/// the accumulator counts every point, streaming, and gives the full run's lives.
 #[test]
 fn val_study_screening_finds_the_weakest_location_of_the_full_run() {
-    for (h, torsion) in [(0.04, "vlasov"), (0.12, "saint-venant")] {
+    for (h, torsion, residue, gate) in [
+        (0.04, "vlasov", "half", 1e5),
+        (0.12, "saint-venant", "repeated", 0.0),
+        (0.08, "vlasov", "discard", 1e6),
+    ] {
         let scn = scenario(&format!(
-            "[road]\nlength = 300.0\nseed = 11\n[road.bosses]\nheight = {h}\n[fatigue]\nstructure = \"frame\"\n[frame]\ntorsion = \"{torsion}\""
+            "[road]\nlength = 300.0\nseed = 11\n[road.bosses]\nheight = {h}\n[fatigue]\nstructure = \"frame\"\nresidue = \"{residue}\"\nhysteresis = {gate:?}\n[frame]\ntorsion = \"{torsion}\""
         ));
         let p = Pipeline::new(scn.clone()).unwrap();
         let r = p.run(RunSinks::default(), &NoProgress).unwrap();
@@ -62,22 +68,36 @@ fn val_study_screening_finds_the_weakest_location_of_the_full_run() {
         assert_eq!(row.weakest_region, w.region);
         assert_eq!(row.weakest_damage.to_bits(), w.damage.to_bits(), "H = {h}");
         assert_eq!(row.weakest_life_km.to_bits(), w.life_km.to_bits());
-        let table = p.location_table().unwrap();
-        let mut life =
-            haulsim::LifeAccumulator::for_weakest(table, &scn, p.static_loads(), p.samples())
+        let screened = |limit: Option<usize>| {
+            let table = p.location_table().unwrap();
+            let mut life =
+                haulsim::LifeAccumulator::for_weakest(table, &scn, p.static_loads(), p.samples())
+                    .unwrap();
+            if let Some(l) = limit {
+                assert!(life.set_held_limit(l));
+            }
+            let sim = p
+                .simulate(
+                    haulsim::WheelInput::ScenarioRoad,
+                    &mut [&mut life],
+                    &NoProgress,
+                )
                 .unwrap();
-        p.simulate(
-            haulsim::WheelInput::ScenarioRoad,
-            &mut [&mut life],
-            &NoProgress,
-        )
-        .unwrap();
+            (life.counted(), life.lives(sim.distance_m))
+        };
+        let (counted, _) = screened(None);
         assert!(
-            life.counted() < r.damage.lives.len() / 10,
-            "H = {h}: {} of {} counted",
-            life.counted(),
+            counted < r.damage.lives.len() / 10,
+            "H = {h}: {counted} of {} counted",
             r.damage.lives.len()
         );
+        // 50 000 values: about two chunks of the six channels, then streaming.
+        let (counted, lives) = screened(Some(50_000));
+        assert_eq!(counted, r.damage.lives.len());
+        for (a, b) in lives.iter().zip(&r.damage.lives) {
+            assert_eq!(a.location, b.location);
+            assert_eq!(a.damage.to_bits(), b.damage.to_bits(), "{}", a.location);
+        }
     }
 }
 
