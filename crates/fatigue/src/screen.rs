@@ -41,10 +41,11 @@
 use crate::cycle::Cycle;
 use crate::damage::DamageAccumulator;
 use crate::meanstress::MeanStressCorrection;
+use crate::multiaxial::Combination;
 use crate::rainflow::RainflowOptions;
 use crate::residue::ResidueRule;
 use crate::superpose::{
-    Envelope, LocationDamage, MultiDamage, StressEnvelopes, SuperposeError, Superposition,
+    Envelope, Isa, LocationDamage, MultiDamage, StressEnvelopes, SuperposeError, Superposition,
 };
 
 /// Relative margin of a bound before it may exclude a location [-].
@@ -95,10 +96,12 @@ pub struct Screening {
     /// Per location: its result (those of [`MultiDamage`], bit for bit), or `None` where the
     /// bound proved it less damaged than the most damaged location.
     pub results: Vec<Option<LocationDamage>>,
-    /// Per location: the damage bound [-] (never NaN: infinite where none applies).
+    /// Per location: the tightest damage bound computed [-] (never NaN: infinite where none
+    /// applies): the exact envelope's where it was computed, the coarse one elsewhere.
     pub bounds: Vec<f64>,
-    /// Per location: the stress envelope the bound came from.
-    pub envelopes: Vec<Envelope>,
+    /// Per location: the exact stress envelope, where it was computed (the locations the
+    /// coarse bound could not exclude).
+    pub envelopes: Vec<Option<Envelope>>,
 }
 
 impl Screening {
@@ -178,11 +181,197 @@ fn for_chunks(
     Ok(())
 }
 
+/// Samples per block of the coarse bound.
+pub const COARSE_BLOCK: usize = 32;
+
+/// Per channel and block of [`COARSE_BLOCK`] samples (`[j · blocks + b]`): the lowest and
+/// highest shifted load `x = F_j + o_j` over the block's samples and the sample before it,
+/// the larger magnitude of the two, and the variation over the steps from that sample to the
+/// block's last; per block the number of those steps.
+struct ChannelBlocks {
+    blocks: usize,
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+    mag: Vec<f64>,
+    tv: Vec<f64>,
+    steps: Vec<f64>,
+}
+
+impl ChannelBlocks {
+    fn new(offsets: &[f64], loads: &[&[f64]]) -> Self {
+        let ch = loads.len();
+        let n = loads.first().map_or(0, |c| c.len());
+        let blocks = n.div_ceil(COARSE_BLOCK);
+        let mut out = ChannelBlocks {
+            blocks,
+            lo: vec![f64::INFINITY; blocks * ch],
+            hi: vec![f64::NEG_INFINITY; blocks * ch],
+            mag: vec![0.0; blocks * ch],
+            tv: vec![0.0; blocks * ch],
+            steps: vec![0.0; blocks],
+        };
+        for b in 0..blocks {
+            let from = (b * COARSE_BLOCK).saturating_sub(1);
+            let to = ((b + 1) * COARSE_BLOCK).min(n);
+            out.steps[b] = (to - from - 1) as f64;
+            for (j, (col, &o)) in loads.iter().zip(offsets).enumerate() {
+                let xs = col.get(from..to).unwrap_or(&[]);
+                let (mut lo, mut hi, mut tv) = (f64::INFINITY, f64::NEG_INFINITY, 0.0f64);
+                let mut last = f64::NAN;
+                for &f in xs {
+                    // the kernel's shifted load, the same rounding
+                    let x = f + o;
+                    lo = lo.min(x);
+                    hi = hi.max(x);
+                    if !last.is_nan() {
+                        tv += (x - last).abs();
+                    }
+                    last = x;
+                }
+                let at = j * blocks + b;
+                out.lo[at] = lo;
+                out.hi[at] = hi;
+                out.mag[at] = lo.abs().max(hi.abs());
+                out.tv[at] = tv;
+            }
+        }
+        out
+    }
+}
+
+/// An envelope that contains location `k`'s counted stress, from the channels' block
+/// statistics alone (no stress computed): per block the superposition interval
+/// `[Σ c⁺ lo + c⁻ hi, Σ c⁺ hi + c⁻ lo]` (`c⁺ = max(c, 0)`, `c⁻ = min(c, 0)`), widened by 1e-12
+/// of `Σ |c| max(|lo|, |hi|)` (far more than the rounding of these sums and of the kernel's),
+/// and the variation bound `Σ_j |c_kj| V_j` (triangle inequality). For an abs-max principal
+/// beam point, `p ∈ [σ − |τ|, σ + |τ|]`; on a step where σ keeps its sign p moves by at most
+/// `|Δσ| + |Δτ|` (each branch `σ/2 ± √(σ²/4 + τ²)` is 1-Lipschitz in σ and in τ), and on a
+/// step where σ changes sign by at most `2|Δσ| + |Δτ| + 2|τ|` (the branches differ by
+/// `2√(σ²/4 + τ²) ≤ |σ| + 2|τ|`, and `|σ| ≤ |Δσ|` at such a step), so a block whose σ
+/// interval holds zero is charged `2 V_σ + V_τ + 2 max|τ| · steps`. `None` for the von Mises
+/// combinations.
+fn coarse_envelope(sup: &Superposition, k: usize, cb: &ChannelBlocks) -> Option<Envelope> {
+    let c = sup.normal_row(k)?;
+    let (d, principal) = match sup.combination_of(k) {
+        Combination::Normal => (None, false),
+        Combination::AbsMaxPrincipal => (Some(sup.shear_row(k)?), true),
+        _ => return None,
+    };
+    let env = match Isa::detect() {
+        // SAFETY: `Isa::detect` found the feature on this CPU.
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx512 => unsafe { coarse_avx512(c, d, principal, cb) },
+        // SAFETY: as above.
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx2 => unsafe { coarse_avx2(c, d, principal, cb) },
+        Isa::Base => coarse_lanes::<2>(c, d, principal, cb),
+    };
+    env.variation.is_finite().then_some(env)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn coarse_avx512(c: &[f64], d: Option<&[f64]>, principal: bool, cb: &ChannelBlocks) -> Envelope {
+    coarse_lanes::<8>(c, d, principal, cb)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn coarse_avx2(c: &[f64], d: Option<&[f64]>, principal: bool, cb: &ChannelBlocks) -> Envelope {
+    coarse_lanes::<4>(c, d, principal, cb)
+}
+
+/// [`coarse_envelope`] with `L` blocks at a time.
+#[inline(always)]
+fn coarse_lanes<const L: usize>(
+    c: &[f64],
+    d: Option<&[f64]>,
+    principal: bool,
+    cb: &ChannelBlocks,
+) -> Envelope {
+    let nb = cb.blocks;
+    let zero = vec![0.0; c.len()];
+    let d = d.unwrap_or(&zero);
+    let mut lo_acc = [f64::INFINITY; L];
+    let mut hi_acc = [f64::NEG_INFINITY; L];
+    let mut v_acc = [0.0f64; L];
+    let mut b0 = 0;
+    while b0 < nb {
+        let w = L.min(nb - b0);
+        let mut s = [[0.0f64; L]; 4];
+        let mut t = [[0.0f64; L]; 4];
+        for (j, (&cj, &dj)) in c.iter().zip(d).enumerate() {
+            let at = j * nb + b0;
+            let (Some(lo), Some(hi), Some(mag), Some(tv)) = (
+                cb.lo.get(at..at + w),
+                cb.hi.get(at..at + w),
+                cb.mag.get(at..at + w),
+                cb.tv.get(at..at + w),
+            ) else {
+                break;
+            };
+            let (cp, cm, ca) = (cj.max(0.0), cj.min(0.0), cj.abs());
+            let (dp, dm, da) = (dj.max(0.0), dj.min(0.0), dj.abs());
+            for l in 0..w {
+                s[0][l] += cp * lo[l] + cm * hi[l];
+                s[1][l] += cp * hi[l] + cm * lo[l];
+                s[2][l] += ca * tv[l];
+                s[3][l] += ca * mag[l];
+                t[0][l] += dp * lo[l] + dm * hi[l];
+                t[1][l] += dp * hi[l] + dm * lo[l];
+                t[2][l] += da * tv[l];
+                t[3][l] += da * mag[l];
+            }
+        }
+        let steps = cb.steps.get(b0..b0 + w).unwrap_or(&[]);
+        for l in 0..w.min(steps.len()) {
+            let (spad, tpad) = (1e-12 * s[3][l], 1e-12 * t[3][l]);
+            let (slo, shi, sv) = (s[0][l] - spad, s[1][l] + spad, s[2][l] * (1.0 + 1e-12));
+            let (lo, hi, v) = if principal {
+                let (tlo, thi, tv) = (t[0][l] - tpad, t[1][l] + tpad, t[2][l] * (1.0 + 1e-12));
+                let tm = tlo.abs().max(thi.abs());
+                let keeps_sign = (slo > 0.0) | (shi < 0.0);
+                let v = if keeps_sign {
+                    sv + tv
+                } else {
+                    2.0 * sv + tv + 2.0 * tm * steps[l]
+                };
+                (slo - tm, shi + tm, v)
+            } else {
+                (slo, shi, sv)
+            };
+            lo_acc[l] = lo_acc[l].min(lo);
+            hi_acc[l] = hi_acc[l].max(hi);
+            v_acc[l] += v;
+        }
+        b0 += w;
+    }
+    let mut env = Envelope {
+        min: f64::INFINITY,
+        max: f64::NEG_INFINITY,
+        variation: 0.0,
+    };
+    for l in 0..L {
+        env.min = env.min.min(lo_acc[l]);
+        env.max = env.max.max(hi_acc[l]);
+        env.variation += v_acc[l];
+    }
+    env
+}
+
 /// The most damaged locations of `sup` under the held `loads` (`loads[j]` channel j's whole
-/// signal), with `damage` one accumulator per location or one for all: the envelope of
-/// every location ([`StressEnvelopes`]), its [`damage_bound`], then [`MultiDamage`] on the
-/// [`FIRST_COUNT`] largest bounds and on every other location whose bound can reach the
-/// largest damage they gave (see the [module docs](self)).
+/// signal), with `damage` one accumulator per location or one for all, in three rounds:
+///
+/// 1. a coarse [`damage_bound`] of every location from the channels' block statistics
+///    ([`COARSE_BLOCK`] samples; no stress computed), and [`MultiDamage`] on the
+///    [`FIRST_COUNT`] largest;
+/// 2. the exact envelope ([`StressEnvelopes`]) of every other location whose coarse bound
+///    can reach the largest damage counted, and [`MultiDamage`] on the [`FIRST_COUNT`]
+///    largest exact bounds among them;
+/// 3. [`MultiDamage`] on every remaining location whose exact bound can reach the largest
+///    damage counted.
+///
+/// See the [module docs](self).
 pub fn most_damaged(
     sup: &Superposition,
     damage: &[DamageAccumulator],
@@ -198,42 +387,67 @@ pub fn most_damaged(
             found: damage.len(),
         });
     }
-    let mut env = StressEnvelopes::new(sup.clone());
-    env.set_parallel(parallel);
-    for_chunks(loads, |c| env.push_chunk(c))?;
-    let envelopes = env.finish();
-    let bounds: Vec<f64> = envelopes
-        .iter()
-        .enumerate()
-        .map(|(k, e)| {
-            let acc = damage.get(k).or(damage.first());
-            acc.map_or(f64::INFINITY, |a| damage_bound(a, options.residue, e))
-        })
+    if loads.len() != sup.channels() {
+        return Err(SuperposeError::Shape {
+            what: "loads".into(),
+            expected: sup.channels(),
+            found: loads.len(),
+        });
+    }
+    let acc = |k: usize| damage.get(k).or(damage.first());
+    let bound_of = |k: usize, e: &Envelope| {
+        acc(k).map_or(f64::INFINITY, |a| damage_bound(a, options.residue, e))
+    };
+    let mut results: Vec<Option<LocationDamage>> = vec![None; m];
+    let mut best = f64::NEG_INFINITY;
+    let mut count = |rows: &[usize], results: &mut Vec<Option<LocationDamage>>| {
+        let got = count_rows(sup, damage, options, loads, rows, parallel)?;
+        for (&k, r) in rows.iter().zip(got) {
+            best = best.max(r.damage.damage);
+            results[k] = Some(r);
+        }
+        Ok::<f64, SuperposeError>(best)
+    };
+    let by_bound_desc = |bounds: &[f64], rows: &mut Vec<usize>| {
+        rows.sort_by(|&a, &b| bounds[b].total_cmp(&bounds[a]).then(a.cmp(&b)));
+    };
+    // 1. coarse bounds
+    let cb = ChannelBlocks::new(sup.offsets(), loads);
+    let mut bounds: Vec<f64> = (0..m)
+        .map(|k| coarse_envelope(sup, k, &cb).map_or(f64::INFINITY, |e| bound_of(k, &e)))
         .collect();
     let mut order: Vec<usize> = (0..m).collect();
-    order.sort_by(|&a, &b| bounds[b].total_cmp(&bounds[a]).then(a.cmp(&b)));
-    let mut results: Vec<Option<LocationDamage>> = vec![None; m];
+    by_bound_desc(&bounds, &mut order);
     let first: Vec<usize> = order.iter().copied().take(FIRST_COUNT).collect();
-    let mut best = f64::NEG_INFINITY;
-    for (&k, r) in first
-        .iter()
-        .zip(count_rows(sup, damage, options, loads, &first, parallel)?)
-    {
-        best = best.max(r.damage.damage);
-        results[k] = Some(r);
-    }
-    let rest: Vec<usize> = order
+    let best1 = count(&first, &mut results)?;
+    // 2. exact envelopes where the coarse bound cannot exclude the location
+    let mut cand: Vec<usize> = order
         .iter()
         .copied()
         .skip(FIRST_COUNT)
-        .filter(|&k| bounds[k] * (1.0 + BOUND_MARGIN) >= best)
+        .filter(|&k| bounds[k] * (1.0 + BOUND_MARGIN) >= best1)
         .collect();
-    for (&k, r) in rest
-        .iter()
-        .zip(count_rows(sup, damage, options, loads, &rest, parallel)?)
-    {
-        results[k] = Some(r);
+    let mut envelopes: Vec<Option<Envelope>> = vec![None; m];
+    if !cand.is_empty() {
+        let mut env = StressEnvelopes::new(sup.select(&cand)?);
+        env.set_parallel(parallel);
+        for_chunks(loads, |c| env.push_chunk(c))?;
+        for (&k, e) in cand.iter().zip(env.finish()) {
+            bounds[k] = bounds[k].min(bound_of(k, &e));
+            envelopes[k] = Some(e);
+        }
     }
+    by_bound_desc(&bounds, &mut cand);
+    let second: Vec<usize> = cand.iter().copied().take(FIRST_COUNT).collect();
+    let best2 = count(&second, &mut results)?;
+    // 3. every other candidate whose exact bound can reach the largest damage
+    let third: Vec<usize> = cand
+        .iter()
+        .copied()
+        .skip(FIRST_COUNT)
+        .filter(|&k| bounds[k] * (1.0 + BOUND_MARGIN) >= best2)
+        .collect();
+    count(&third, &mut results)?;
     Ok(Screening {
         results,
         bounds,
@@ -350,12 +564,22 @@ mod tests {
             let got = full(&sup, std::slice::from_ref(&acc), opts, &cols);
             let mut env = StressEnvelopes::new(sup.clone());
             env.push_chunk(&cols).unwrap();
+            let cb = ChannelBlocks::new(sup.offsets(), &cols);
             for (k, (r, e)) in got.iter().zip(env.finish()).enumerate() {
                 prop_assert_eq!(e.min, r.min);
                 prop_assert_eq!(e.max, r.max);
                 let b = damage_bound(&acc, opts.residue, &e);
                 prop_assert!(r.damage.damage <= b * (1.0 + 1e-12),
                     "location {k}: damage {} above the bound {b}", r.damage.damage);
+                // The coarse envelope contains the exact one, so its bound holds too.
+                if let Some(c) = coarse_envelope(&sup, k, &cb) {
+                    prop_assert!(c.min <= e.min && c.max >= e.max, "location {k}: {c:?} {e:?}");
+                    prop_assert!(c.variation >= e.variation, "location {k}: {c:?} {e:?}");
+                    let bc = damage_bound(&acc, opts.residue, &c);
+                    prop_assert!(r.damage.damage <= bc * (1.0 + 1e-12));
+                } else {
+                    prop_assert_eq!(sup.combination_of(k), Combination::SignedVonMises);
+                }
             }
         }
     }

@@ -228,6 +228,23 @@ impl Superposition {
         })
     }
 
+    /// The normal-stress coefficients of location `k` (`None` beyond the last).
+    pub(crate) fn normal_row(&self, k: usize) -> Option<&[f64]> {
+        self.normal.get(k * self.channels..(k + 1) * self.channels)
+    }
+
+    /// The shear-stress coefficients of location `k` (`None` without shear).
+    pub(crate) fn shear_row(&self, k: usize) -> Option<&[f64]> {
+        self.shear
+            .as_ref()?
+            .get(k * self.channels..(k + 1) * self.channels)
+    }
+
+    /// The channel offsets o_j [load unit].
+    pub(crate) fn offsets(&self) -> &[f64] {
+        &self.offsets
+    }
+
     /// Number of load channels.
     pub fn channels(&self) -> usize {
         self.channels
@@ -239,7 +256,7 @@ impl Superposition {
     }
 
     /// The combination of location `k` (`Normal` without shear).
-    fn combination_of(&self, k: usize) -> Combination {
+    pub(crate) fn combination_of(&self, k: usize) -> Combination {
         if self.shear.is_some() {
             self.combination
                 .get(k)
@@ -311,7 +328,7 @@ struct Block {
 /// arithmetic (multiplications and additions in channel order, no fused multiply-add) is
 /// the same in every variant, so the results are too.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Isa {
+pub(crate) enum Isa {
     /// Any CPU (on x86-64: SSE2, 2 samples per instruction).
     Base,
     /// AVX2: 4 samples per instruction.
@@ -323,7 +340,7 @@ enum Isa {
 }
 
 impl Isa {
-    fn detect() -> Self {
+    pub(crate) fn detect() -> Self {
         #[cfg(target_arch = "x86_64")]
         {
             if std::arch::is_x86_feature_detected!("avx512f") {
