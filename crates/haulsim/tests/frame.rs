@@ -46,19 +46,40 @@ fn regress_default_frame_weakest_region_h004_h012() {
 /// A study job reports only the weakest location and finds it by screening (an exact damage
 /// bound per location, then counting only the locations the bound cannot exclude): its row
 /// names the same location with the same damage, bit for bit, as the full `run` that counts
-/// all 3716 points, for two boss heights, both torsion models and each residue rule (the
-/// repeated one with its own bound, the gate off in one case); the screening left most
-/// points out (it would pass vacuously otherwise). With too little room to hold the loads,
+/// all 3716 points, for three boss heights, both torsion models, each residue rule (the
+/// repeated one with its own bound, the gate off in one case) and the signed von Mises
+/// combination (no coarse bound); the screening left most points out (it would pass
+/// vacuously otherwise). With a mean-stress correction there is no bound and every point is
+/// counted. With too little room to hold the loads,
 /// the accumulator counts every point, streaming, and gives the full run's lives.
 #[test]
 fn val_study_screening_finds_the_weakest_location_of_the_full_run() {
-    for (h, torsion, residue, gate) in [
-        (0.04, "vlasov", "half", 1e5),
-        (0.12, "saint-venant", "repeated", 0.0),
-        (0.08, "vlasov", "discard", 1e6),
+    // (H, torsion, residue, gate, more [fatigue] keys, whether the bound applies)
+    for (h, torsion, residue, gate, extra, screens) in [
+        (0.04, "vlasov", "half", 1e5, "", true),
+        (0.12, "saint-venant", "repeated", 0.0, "", true),
+        (0.08, "vlasov", "discard", 1e6, "", true),
+        // no coarse bound for von Mises: every point gets the exact envelope
+        (
+            0.08,
+            "vlasov",
+            "half",
+            1e5,
+            "combination = \"signed-von-mises\"\n",
+            true,
+        ),
+        // no bound with a mean-stress correction: every point is counted
+        (
+            0.08,
+            "vlasov",
+            "half",
+            1e5,
+            "mean_stress = \"goodman\"\n",
+            false,
+        ),
     ] {
         let scn = scenario(&format!(
-            "[road]\nlength = 300.0\nseed = 11\n[road.bosses]\nheight = {h}\n[fatigue]\nstructure = \"frame\"\nresidue = \"{residue}\"\nhysteresis = {gate:?}\n[frame]\ntorsion = \"{torsion}\""
+            "[road]\nlength = 300.0\nseed = 11\n[road.bosses]\nheight = {h}\n[fatigue]\nstructure = \"frame\"\nresidue = \"{residue}\"\nhysteresis = {gate:?}\n{extra}[frame]\ntorsion = \"{torsion}\""
         ));
         let p = Pipeline::new(scn.clone()).unwrap();
         let r = p.run(RunSinks::default(), &NoProgress).unwrap();
@@ -86,11 +107,16 @@ fn val_study_screening_finds_the_weakest_location_of_the_full_run() {
             (life.counted(), life.lives(sim.distance_m))
         };
         let (counted, _) = screened(None);
-        assert!(
-            counted < r.damage.lives.len() / 10,
-            "H = {h}: {counted} of {} counted",
-            r.damage.lives.len()
-        );
+        if screens {
+            assert!(
+                counted < r.damage.lives.len() / 10,
+                "H = {h} {extra}: {counted} of {} counted",
+                r.damage.lives.len()
+            );
+        } else {
+            assert_eq!(counted, r.damage.lives.len());
+            continue;
+        }
         // 50 000 values: about two chunks of the six channels, then streaming.
         let (counted, lives) = screened(Some(50_000));
         assert_eq!(counted, r.damage.lives.len());
