@@ -631,6 +631,55 @@ mod tests {
         }
     }
 
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(24))]
+
+        /// Random tables (65-300 locations of 1-7 channels, combinations mixed or not,
+        /// per-location or shared curves, every residue rule, gates) and loads: the screened
+        /// result against counting every location, as in
+        /// `val_most_damaged_equals_counting_every_location`.
+        #[test]
+        fn val_screened_equals_full_on_random_tables(
+            seed in 0u64..10_000,
+            m in 65usize..300,
+            ch in 1usize..7,
+            n in prop_oneof![Just(1usize), 2usize..200, 1000usize..12_000],
+            mixed in any::<bool>(),
+            shared in any::<bool>(),
+            residue in 0usize..3,
+            gate in prop_oneof![Just(0.0), 1e4..1e6f64],
+        ) {
+            let ld = loads(ch, n, seed);
+            let cols: Vec<&[f64]> = ld.iter().map(|c| &c[..]).collect();
+            let combs: &[Combination] = if mixed { &ALL } else { &[Combination::AbsMaxPrincipal] };
+            let sup = superposition(m, ch, seed ^ 0x5eed, combs);
+            let accs: Vec<DamageAccumulator> = if shared {
+                vec![curve(seed as usize % 8, 3.0)]
+            } else {
+                (0..m).map(|k| curve(k % 8, 1.0 + (k % 5) as f64)).collect()
+            };
+            let opts = RainflowOptions {
+                residue: [ResidueRule::HalfCycles, ResidueRule::Repeated, ResidueRule::Discard][residue],
+                hysteresis: gate,
+                ..RainflowOptions::default()
+            };
+            let all = full(&sup, &accs, opts, &cols);
+            let best = all.iter().map(|r| r.damage.damage).fold(0.0, f64::max);
+            let s = most_damaged(&sup, &accs, opts, &cols, seed % 2 == 0).unwrap();
+            for (j, (got, want)) in s.results.iter().zip(&all).enumerate() {
+                match got {
+                    Some(g) => prop_assert_eq!(g, want, "location {}", j),
+                    None => prop_assert!(want.damage.damage < best, "location {}", j),
+                }
+                prop_assert!(want.damage.damage <= s.bounds[j] * (1.0 + 1e-12));
+            }
+            if best > 0.0 {
+                let (_, r) = s.most_damaged().unwrap();
+                prop_assert_eq!(r.damage.damage, best);
+            }
+        }
+    }
+
     /// A mean-stress correction or a slope below 1 has no bound: every location is counted.
     #[test]
     fn without_a_bound_every_location_is_counted() {
