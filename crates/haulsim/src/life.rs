@@ -245,7 +245,9 @@ impl LifeAccumulator {
     /// locations, whose results are bit for bit those of [`LifeAccumulator::new`], and
     /// every location left out has a longer life than the shortest listed. Otherwise (a
     /// short table, too many samples, a mean-stress correction, the critical-plane
-    /// assessment) the same as [`LifeAccumulator::new`].
+    /// assessment) the same as [`LifeAccumulator::new`]. While the loads are held, a
+    /// non-finite load is reported by [`RecordSink::finish`] rather than by the chunk that
+    /// carries it (the same error).
     pub fn for_weakest(
         table: LocationTable,
         scn: &Scenario,
