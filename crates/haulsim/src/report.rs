@@ -451,9 +451,23 @@ pub fn study_html(
     ));
     if let Some(v) = &r.verdict {
         pg.h2("claims", "The paper's claims on these replicates");
+        // Each claim with its per-case lines nested under it.
         let mut s = String::from("<div class=\"verdict\"><ul>");
+        let mut open = false;
         for l in &v.lines {
-            s.push_str(&format!("<li>{}</li>", esc(l)));
+            let l = l.trim();
+            if l.starts_with("claim") || !open {
+                if open {
+                    s.push_str("</ul></li>");
+                }
+                s.push_str(&format!("<li>{}<ul>", esc(l)));
+                open = true;
+            } else {
+                s.push_str(&format!("<li>{}</li>", esc(l)));
+            }
+        }
+        if open {
+            s.push_str("</ul></li>");
         }
         s.push_str("</ul></div>\n");
         pg.body.push_str(&s);
