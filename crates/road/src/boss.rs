@@ -149,7 +149,7 @@ impl BossParams {
                     self.ratio,
                     self.ratio,
                     self.section_length,
-                    self.boss_length()
+                    short(self.boss_length())
                 ),
             ));
         }
@@ -159,15 +159,23 @@ impl BossParams {
                 format!(
                     "{n} bosses of {} m with gaps of {} m need {} m, more than the section \
                      (road.bosses.section_length = {} m)",
-                    self.boss_length(),
+                    short(self.boss_length()),
                     self.gap,
-                    self.group_length(),
+                    short(self.group_length()),
                     self.section_length
                 ),
             ));
         }
         Ok(())
     }
+}
+
+/// A derived length for a message: at most 9 decimals, trailing zeros dropped (0.6 + 0.6 +
+/// 0.6 shows as 1.8, not 1.7999999999999998).
+fn short(x: f64) -> String {
+    let s = format!("{x:.9}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    s.to_string()
 }
 
 /// One boss placed on the road.
