@@ -229,6 +229,14 @@ impl DamageAccumulator {
         self.batches_nb::<true>(all, k1, k2, nb);
     }
 
+    /// The batches with AVX-512 and FMA (8 cycles per instruction; the same operations, so
+    /// the same bits).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f,fma")]
+    fn batches_avx512(&mut self, all: &[Cycle], k1: u64, k2: u64, nb: u32) {
+        self.batches_nb::<true>(all, k1, k2, nb);
+    }
+
     /// The batches on any CPU.
     fn batches(&mut self, all: &[Cycle], k1: u64, k2: u64, nb: u32) {
         self.batches_nb::<false>(all, k1, k2, nb);
@@ -252,6 +260,14 @@ impl CycleSink for DamageAccumulator {
             }
             return;
         };
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx512f")
+            && std::arch::is_x86_feature_detected!("fma")
+        {
+            // SAFETY: the CPU has AVX-512F and FMA (checked just above).
+            unsafe { self.batches_avx512(all, k1, k2, nb) };
+            return;
+        }
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
         {
