@@ -55,9 +55,6 @@ pub const BOUND_MARGIN: f64 = 1e-6;
 /// other bounds with.
 pub const FIRST_COUNT: usize = 16;
 
-/// Samples per chunk handed to the kernels.
-const CHUNK: usize = 1 << 16;
-
 /// Whether the linear-growth bound applies to a damage accumulator: no mean-stress
 /// correction and every slope of its S-N curve at least 1.
 pub fn bound_applies(acc: &DamageAccumulator) -> bool {
@@ -161,24 +158,8 @@ fn count_rows(
     };
     let mut md = MultiDamage::new(sub, accs, options).map_err(table_location)?;
     md.set_parallel(parallel);
-    for_chunks(loads, |c| md.push_chunk(c).map_err(table_location))?;
+    md.push_held(loads).map_err(table_location)?;
     Ok(md.finish())
-}
-
-/// Calls `f` with consecutive chunks of at most [`CHUNK`] samples of every channel.
-fn for_chunks(
-    loads: &[&[f64]],
-    mut f: impl FnMut(&[&[f64]]) -> Result<(), SuperposeError>,
-) -> Result<(), SuperposeError> {
-    let n = loads.first().map_or(0, |c| c.len());
-    let mut t0 = 0;
-    while t0 < n {
-        let t1 = (t0 + CHUNK).min(n);
-        let cols: Vec<&[f64]> = loads.iter().map(|c| c.get(t0..t1).unwrap_or(&[])).collect();
-        f(&cols)?;
-        t0 = t1;
-    }
-    Ok(())
 }
 
 /// Samples per block of the coarse bound.
@@ -250,14 +231,19 @@ impl ChannelBlocks {
 /// `2√(σ²/4 + τ²) ≤ |σ| + 2|τ|`, and `|σ| ≤ |Δσ|` at such a step), so a block whose σ
 /// interval holds zero is charged `2 V_σ + V_τ + 2 max|τ| · steps`. `None` for the von Mises
 /// combinations.
-fn coarse_envelope(sup: &Superposition, k: usize, cb: &ChannelBlocks) -> Option<Envelope> {
+fn coarse_envelope(
+    sup: &Superposition,
+    k: usize,
+    cb: &ChannelBlocks,
+    isa: Isa,
+) -> Option<Envelope> {
     let c = sup.normal_row(k)?;
     let (d, principal) = match sup.combination_of(k) {
         Combination::Normal => (None, false),
         Combination::AbsMaxPrincipal => (Some(sup.shear_row(k)?), true),
         _ => return None,
     };
-    let env = match Isa::detect() {
+    let env = match isa {
         // SAFETY: `Isa::detect` found the feature on this CPU.
         #[cfg(target_arch = "x86_64")]
         Isa::Avx512 => unsafe { coarse_avx512(c, d, principal, cb) },
@@ -290,8 +276,8 @@ fn coarse_lanes<const L: usize>(
     cb: &ChannelBlocks,
 ) -> Envelope {
     let nb = cb.blocks;
-    let zero = vec![0.0; c.len()];
-    let d = d.unwrap_or(&zero);
+    // (without shear the τ sums are not used: any row of the right length will do)
+    let d = d.unwrap_or(c);
     let mut lo_acc = [f64::INFINITY; L];
     let mut hi_acc = [f64::NEG_INFINITY; L];
     let mut v_acc = [0.0f64; L];
@@ -413,8 +399,9 @@ pub fn most_damaged(
     };
     // 1. coarse bounds
     let cb = ChannelBlocks::new(sup.offsets(), loads);
+    let isa = Isa::detect();
     let mut bounds: Vec<f64> = (0..m)
-        .map(|k| coarse_envelope(sup, k, &cb).map_or(f64::INFINITY, |e| bound_of(k, &e)))
+        .map(|k| coarse_envelope(sup, k, &cb, isa).map_or(f64::INFINITY, |e| bound_of(k, &e)))
         .collect();
     let mut order: Vec<usize> = (0..m).collect();
     by_bound_desc(&bounds, &mut order);
@@ -431,7 +418,7 @@ pub fn most_damaged(
     if !cand.is_empty() {
         let mut env = StressEnvelopes::new(sup.select(&cand)?);
         env.set_parallel(parallel);
-        for_chunks(loads, |c| env.push_chunk(c))?;
+        env.push_held(loads)?;
         for (&k, e) in cand.iter().zip(env.finish()) {
             bounds[k] = bounds[k].min(bound_of(k, &e));
             envelopes[k] = Some(e);
@@ -565,6 +552,7 @@ mod tests {
             let mut env = StressEnvelopes::new(sup.clone());
             env.push_chunk(&cols).unwrap();
             let cb = ChannelBlocks::new(sup.offsets(), &cols);
+            let isa = Isa::detect();
             for (k, (r, e)) in got.iter().zip(env.finish()).enumerate() {
                 prop_assert_eq!(e.min, r.min);
                 prop_assert_eq!(e.max, r.max);
@@ -572,7 +560,7 @@ mod tests {
                 prop_assert!(r.damage.damage <= b * (1.0 + 1e-12),
                     "location {k}: damage {} above the bound {b}", r.damage.damage);
                 // The coarse envelope contains the exact one, so its bound holds too.
-                if let Some(c) = coarse_envelope(&sup, k, &cb) {
+                if let Some(c) = coarse_envelope(&sup, k, &cb, isa) {
                     prop_assert!(c.min <= e.min && c.max >= e.max, "location {k}: {c:?} {e:?}");
                     prop_assert!(c.variation >= e.variation, "location {k}: {c:?} {e:?}");
                     let bc = damage_bound(&acc, opts.residue, &c);

@@ -267,6 +267,32 @@ impl Superposition {
         }
     }
 
+    /// Checks a chunk (shape, finite loads; `first` the global index of its first sample)
+    /// and writes the shifted loads `F_j + o_j`, channel by channel, into `shifted` (once per
+    /// chunk for all locations); the chunk's length.
+    fn shift_loads(
+        &self,
+        loads: &[&[f64]],
+        first: u64,
+        shifted: &mut Vec<f64>,
+    ) -> Result<usize, SuperposeError> {
+        let n = self.check_loads(loads)?;
+        for (channel, col) in loads.iter().enumerate() {
+            if let Some(i) = col.iter().position(|x| !x.is_finite()) {
+                return Err(SuperposeError::Load {
+                    channel,
+                    sample: first + i as u64,
+                    value: col[i],
+                });
+            }
+        }
+        shifted.clear();
+        for (col, &o) in loads.iter().zip(&self.offsets) {
+            shifted.extend(col.iter().map(|&f| f + o));
+        }
+        Ok(n)
+    }
+
     fn check_loads(&self, loads: &[&[f64]]) -> Result<usize, SuperposeError> {
         check_len("loads", self.channels, loads.len())?;
         let n = loads.first().map_or(0, |c| c.len());
@@ -450,21 +476,9 @@ impl MultiDamage {
     /// Counts the next chunk: `loads[j]` is channel j's samples (all of the same length)
     /// [load unit]. A chunk with a non-finite load is rejected as a whole.
     pub fn push_chunk(&mut self, loads: &[&[f64]]) -> Result<(), SuperposeError> {
-        let n = self.sup.check_loads(loads)?;
-        for (channel, col) in loads.iter().enumerate() {
-            if let Some(i) = col.iter().position(|x| !x.is_finite()) {
-                return Err(SuperposeError::Load {
-                    channel,
-                    sample: self.samples + i as u64,
-                    value: col[i],
-                });
-            }
-        }
-        // Shifted loads F_j + o_j, once per chunk for all locations.
-        self.shifted.clear();
-        for (col, &o) in loads.iter().zip(&self.sup.offsets) {
-            self.shifted.extend(col.iter().map(|&f| f + o));
-        }
+        let n = self
+            .sup
+            .shift_loads(loads, self.samples, &mut self.shifted)?;
         let sup = &self.sup;
         let shifted = &self.shifted[..];
         let isa = self.isa;
@@ -497,6 +511,12 @@ impl MultiDamage {
         };
         self.samples += n as u64;
         result
+    }
+
+    /// Counts held signals (`loads[j]` channel j's samples) in chunks of [`HELD_CHUNK`]
+    /// samples, so that the shifted copy stays small; the same results as one chunk.
+    pub fn push_held(&mut self, loads: &[&[f64]]) -> Result<(), SuperposeError> {
+        for_chunks(loads, |c| self.push_chunk(c))
     }
 
     /// Ends the signals: the residue of each location is counted by the residue rule; the
@@ -676,20 +696,9 @@ impl StressEnvelopes {
 
     /// Adds the next chunk (as [`MultiDamage::push_chunk`], with its checks and errors).
     pub fn push_chunk(&mut self, loads: &[&[f64]]) -> Result<(), SuperposeError> {
-        let n = self.sup.check_loads(loads)?;
-        for (channel, col) in loads.iter().enumerate() {
-            if let Some(i) = col.iter().position(|x| !x.is_finite()) {
-                return Err(SuperposeError::Load {
-                    channel,
-                    sample: self.samples + i as u64,
-                    value: col[i],
-                });
-            }
-        }
-        self.shifted.clear();
-        for (col, &o) in loads.iter().zip(&self.sup.offsets) {
-            self.shifted.extend(col.iter().map(|&f| f + o));
-        }
+        let n = self
+            .sup
+            .shift_loads(loads, self.samples, &mut self.shifted)?;
         let sup = &self.sup;
         let shifted = &self.shifted[..];
         let isa = self.isa;
@@ -719,6 +728,11 @@ impl StressEnvelopes {
         Ok(())
     }
 
+    /// Adds held signals in chunks of [`HELD_CHUNK`] samples (as [`MultiDamage::push_held`]).
+    pub fn push_held(&mut self, loads: &[&[f64]]) -> Result<(), SuperposeError> {
+        for_chunks(loads, |c| self.push_chunk(c))
+    }
+
     /// The envelope of each location, in location order.
     pub fn finish(self) -> Vec<Envelope> {
         self.blocks
@@ -727,6 +741,25 @@ impl StressEnvelopes {
             .flat_map(|(b, st)| st[..b.rows].iter().map(|s| s.env))
             .collect()
     }
+}
+
+/// Samples per chunk of [`MultiDamage::push_held`] and [`StressEnvelopes::push_held`].
+pub const HELD_CHUNK: usize = 1 << 16;
+
+/// Calls `f` with consecutive chunks of at most [`HELD_CHUNK`] samples of every channel.
+fn for_chunks(
+    loads: &[&[f64]],
+    mut f: impl FnMut(&[&[f64]]) -> Result<(), SuperposeError>,
+) -> Result<(), SuperposeError> {
+    let n = loads.first().map_or(0, |c| c.len());
+    let mut t0 = 0;
+    while t0 < n {
+        let t1 = (t0 + HELD_CHUNK).min(n);
+        let cols: Vec<&[f64]> = loads.iter().map(|c| c.get(t0..t1).unwrap_or(&[])).collect();
+        f(&cols)?;
+        t0 = t1;
+    }
+    Ok(())
 }
 
 /// Tasks per rayon thread in a parallel chunk.

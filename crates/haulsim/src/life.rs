@@ -207,18 +207,8 @@ impl Screen {
         let mut kernel =
             MultiDamage::new(self.sup, self.accumulators, self.options).map_err(kernel_err)?;
         kernel.set_parallel(true);
-        let n = self.held.first().map_or(0, Vec::len);
-        let mut t0 = 0;
-        while t0 < n {
-            let t1 = (t0 + (1 << 16)).min(n);
-            let cols: Vec<&[f64]> = self
-                .held
-                .iter()
-                .map(|c| c.get(t0..t1).unwrap_or(&[]))
-                .collect();
-            kernel.push_chunk(&cols).map_err(kernel_err)?;
-            t0 = t1;
-        }
+        let cols: Vec<&[f64]> = self.held.iter().map(|c| &c[..]).collect();
+        kernel.push_held(&cols).map_err(kernel_err)?;
         Ok(kernel)
     }
 }
